@@ -6,6 +6,9 @@
 set(SPH_FORMULATIONS
   "colagrossi_landrini:ColagrossiLandrini"
   "monaghan:Monaghan"
+  "hu_adams:HuAdams"
+  "grenier:Grenier"
+  "rezavand_riemann:RezavandRiemann"
 )
 set(SPH_KERNELS "wendland_c2:WendlandC2" "cubic_spline:CubicSpline" "quintic_spline:QuinticSpline")
 set(pair_loops)

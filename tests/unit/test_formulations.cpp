@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "sph/formulations/formulation.hpp"
 #include "sph/solver.hpp"
@@ -112,15 +113,27 @@ TEST_CASE("every registered formulation gives zero force on a uniform state at r
     c.physics.artificial_viscosity_alpha = 0.1;
     c.physics.xsph_epsilon = 0.5;
     const Rates<2> r = test::evaluate_rates(c);
-    // |one term| ~ (p_i + p_j) V |grad W| ~ 2 p_b / h with p_b = 0.3; 30 neighbours, 1e-15 each.
-    const double bound = 30 * 2.0 * 0.3 / c.physics.h * 1e-15;
+    // |one term| ~ (p_i + p_j) V |grad W| / rho ~ 2 |p| / h (p = p_b = 0.3 at rho = 1); 30
+    // neighbours, 1e-15 each.
+    double p_max = 0.0;
+    for (std::size_t i = 0; i < c.particles.fluid_count; ++i)
+      p_max = std::max(p_max, std::abs(c.particles.pressure[i]));
+    double bound = 30 * 2.0 * p_max / c.physics.h * 1e-15;
+    // A density by summation (rho = m sigma) carries the rounding of its sum, |d sigma|/sigma <=
+    // n eps (Higham, n = 30 terms), which the EOS turns into |dp| <= rho c^2 n eps from particle
+    // to particle: n such differences of V |grad W|/rho ~ 1/h each add n (c^2 n eps)/h.
+    if (sph::formulation(formulation).traits.density_by_summation) {
+      const double c0 = c.physics.phases[0].eos.sound_speed0(),
+                   eps = std::numeric_limits<double>::epsilon();
+      bound += 30 * (c0 * c0 * 30 * eps) / c.physics.h;
+    }
     double max_acc = 0.0, max_rate = 0.0, max_xsph = 0.0;
     for (std::size_t i = 0; i < r.acceleration.size(); ++i) {
       max_acc = std::max(max_acc, norm(r.acceleration[i]));
       max_rate = std::max(max_rate, std::abs(r.density_rate[i]));
       max_xsph = std::max(max_xsph, norm(r.xsph_velocity[i]));
     }
-    INFO("formulation " << formulation);
+    INFO("formulation " << formulation << ": max |a| " << max_acc << ", bound " << bound);
     CHECK(max_acc <= bound);
     CHECK(max_rate == 0.0);  // u_ij = 0 in every term
     CHECK(max_xsph == 0.0);

@@ -49,8 +49,19 @@ inline Rates<2> evaluate_rates(Case<2>& c, RatePart part = RatePart::All) {
   NeighbourList<2> list;
   list.build(grid, p.position.data(), p.fluid_count, c.physics.support());
   auto forces = make_pair_forces(c.physics);
+  // The number density (and the summed density) where the formulation needs it, as the solver does.
+  const FormulationTraits traits = formulation(c.physics.formulation).traits;
+  std::vector<double> sigma;
+  if (traits.number_density) {
+    forces->number_density({p, list}, sigma);
+    if (traits.density_by_summation)
+      for (std::size_t i = 0; i < p.fluid_count; ++i) {
+        p.density[i] = p.mass[i] * sigma[i];
+        p.pressure[i] = c.physics.phases[p.phase[i]].eos.pressure(p.density[i]);
+      }
+  }
   Rates<2> rates;
-  forces->evaluate({p, list}, rates, part);
+  forces->evaluate({p, list, nullptr, traits.number_density ? sigma.data() : nullptr}, rates, part);
   return rates;
 }
 

@@ -78,7 +78,14 @@ SurfaceResult surface_force(Case<2>& c) {
   Rates<2> rates;
   rates.resize(p.fluid_count, false);
   for (auto& a : rates.acceleration) a = Vec2{};
-  st->add({p, list}, ghosts, rates);
+  // The number-density formulations' CSF weights by V = 1/sigma (and their density is m sigma).
+  std::vector<double> sigma;
+  if (formulation(c.physics.formulation).traits.number_density) {
+    make_pair_forces(c.physics)->number_density({p, list}, sigma);
+    if (formulation(c.physics.formulation).traits.density_by_summation)
+      for (std::size_t i = 0; i < p.fluid_count; ++i) p.density[i] = p.mass[i] * sigma[i];
+  }
+  st->add({p, list, nullptr, sigma.empty() ? nullptr : sigma.data()}, ghosts, rates);
   return {rates.acceleration, st->colour_gradient()};
 }
 

@@ -178,6 +178,20 @@ ParticleSet::ParticleSet(const SetSpec& spec) : spec_(spec) {
   for (int j = -frame; j < n + frame; ++j)
     for (int i = -frame; i < n + frame; ++i)
       if (i < 0 || j < 0 || i >= n || j >= n) ghosts.push_back(site(i, j));
+  const std::size_t framed = targets + ghosts.size();
+  // An outer ring, one more frame wide, so that every frame particle a target sees has a
+  // full support for its number density sigma = sum W (number-density formulations). Its
+  // displacements come from a generator of their own, so the sets above do not change; it
+  // lies beyond every target's support, so no target's neighbour list changes either.
+  std::mt19937_64 ring_rng(spec.seed + 1);
+  for (int j = -2 * frame; j < n + 2 * frame; ++j)
+    for (int i = -2 * frame; i < n + 2 * frame; ++i) {
+      if (i >= -frame && j >= -frame && i < n + frame && j < n + frame) continue;
+      Vec2 x{{-0.5 + (i + 0.5) * dx, -0.5 + (j + 0.5) * dx}};
+      x[0] += spec.perturbation * dx * symmetric_unit(ring_rng);
+      x[1] += spec.perturbation * dx * symmetric_unit(ring_rng);
+      ghosts.push_back(x);
+    }
   particles_.resize_ghosts(ghosts.size());
   for (std::size_t g = 0; g < ghosts.size(); ++g) particles_.position[targets + g] = ghosts[g];
 
@@ -185,6 +199,21 @@ ParticleSet::ParticleSet(const SetSpec& spec) : spec_(spec) {
   grid_ = CellGrid<2>(Box<2>{Vec2{{-half, -half}}, Vec2{{half, half}}}, support(), {false, false});
   grid_.build(particles_.position.data(), particles_.size());
   neighbours_.build(grid_, particles_.position.data(), targets, support());
+
+  // sigma_i = sum_j W_ij of the targets and the frame (the ring's own is never read: 1/dx^2).
+  NeighbourList<2> all;
+  all.build(grid_, particles_.position.data(), framed, support());
+  number_density_.assign(particles_.size(), 1.0 / (dx * dx));
+  with_kernel(spec.kernel, [&](auto k) {
+    const KernelEvaluator<decltype(k), 2> W(h());
+    for (std::size_t i = 0; i < framed; ++i) {
+      double s = 0.0;
+      for (std::uint32_t e = all.begin(i); e < all.end(i); ++e)
+        s += W.value(norm(particles_.position[i] -
+                          particles_.position[NeighbourList<2>::index(all.entries()[e])]));
+      number_density_[i] = s;
+    }
+  });
 }
 
 void ParticleSet::assign_phases(Interface interface, double density_ratio,
@@ -260,6 +289,7 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
   auto l1 = [](const Vec2& v) { return std::abs(v[0]) + std::abs(v[1]); };
   std::vector<double> volume_of(p.size());  // V_j = m_j/rho_j, for the Laplacian's magnitude
   for (std::size_t j = 0; j < p.size(); ++j) volume_of[j] = p.mass[j] / p.density[j];
+  const std::vector<double>& sigma = set.number_density();
 #pragma omp parallel for schedule(static, 256)
   for (std::size_t i = 0; i < set.targets(); ++i) {
     const double rho_i = p.density[i];
@@ -273,8 +303,10 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
       const double r2 = norm2(d);
       const double F = kernel.gradient_factor(std::sqrt(r2));  // grad_i W_ij = F d
       const double grad_l1 = std::abs(F) * l1(d);
-      // e.g. eq. 6: m_j / rho_i;  eq. 10: m_j / rho_j
-      const double volume = weights.volume(p.mass[j], p.density[j], rho_i);
+      const OperatorPair pair{p.mass[i], rho_i,        sigma[i], std::abs(fi),
+                              p.mass[j], p.density[j], sigma[j], std::abs(p.pressure[j])};
+      // e.g. eq. 6: m_j / rho_i;  eq. 10: m_j / rho_j;  number density: 1/sigma_i
+      const double volume = weights.volume(pair);
       if constexpr (Op == Operator::Divergence) {
         const Vec2 uj = p.velocity[j];
         magnitude += volume * grad_l1 * (l1(uj - ui) + l1(ui) + l1(uj));
@@ -288,8 +320,7 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
         magnitude += c * (l1(ui - uj) + l1(ui) + l1(uj));
       } else {
         // e.g. eq. 8 times rho_i: rho_i m_j (p_i/rho_i^2 + p_j/rho_j^2);  eq. 11: (p_i + p_j) m_j/rho_j
-        magnitude += weights.pressure_magnitude(std::abs(fi), rho_i, std::abs(p.pressure[j]), p.mass[j], p.density[j]) *
-                     grad_l1;
+        magnitude += weights.pressure_magnitude(pair) * grad_l1;
       }
     }
     e.term_magnitude[i] = magnitude;
@@ -358,6 +389,22 @@ Estimate evaluate(ParticleSet& set, Operator op, Field field, const std::string&
     }
   }
 
+  // A density by summation is the formulation's own: rho = m sigma (restored afterwards, the
+  // set serves every formulation).
+  const FormulationTraits traits = sph::formulation(formulation).traits;
+  std::vector<double> assigned_density;
+  if (traits.density_by_summation) {
+    assigned_density = p.density;
+    for (std::size_t i = 0; i < p.size(); ++i) p.density[i] = p.mass[i] * set.number_density()[i];
+  }
+  struct Restore {
+    Particles<2>& p;
+    std::vector<double>& density;
+    ~Restore() {
+      if (!density.empty()) p.density = density;
+    }
+  } restore{p, assigned_density};
+
   with_kernel(set.spec().kernel,
               [&](auto kernel) { sum_terms<decltype(kernel)>(set, op, formulation, e); });
   if (op == Operator::Gradient) return e;
@@ -366,7 +413,7 @@ Estimate evaluate(ParticleSet& set, Operator op, Field field, const std::string&
   const PhysicsConfig<2> config = operator_physics(set, op, formulation, materials);
   auto forces = make_pair_forces(config);
   Rates<2> rates;
-  forces->evaluate({p, set.neighbours()}, rates,
+  forces->evaluate({p, set.neighbours(), nullptr, set.number_density().data()}, rates,
                    op == Operator::Divergence ? RatePart::Continuity : RatePart::Momentum);
   for (std::size_t i = 0; i < n; ++i) {
     const double rho_i = p.density[i];
@@ -438,7 +485,8 @@ ErrorNorms shear_layer_norms(ParticleSet& set, double density_ratio, const Mater
   const double nu = mu_heavy / materials.heavy_density;  // the same in both phases
   config.phases[0].kinematic_viscosity = config.phases[1].kinematic_viscosity = nu;
   Rates<2> rates;
-  make_pair_forces(config)->evaluate({p, set.neighbours()}, rates, RatePart::Momentum);
+  make_pair_forces(config)->evaluate({p, set.neighbours(), nullptr, set.number_density().data()},
+                                     rates, RatePart::Momentum);
   ErrorNorms out;
   double sum2 = 0.0;
   for (std::size_t i = 0; i < set.targets(); ++i) {

@@ -1,4 +1,5 @@
-// The time integrators of integrators/integrator.hpp.
+// The time integrators of integrators/integrator.hpp. A summed density
+// (Stepping::integrate_density false) is left to the evaluations that set it.
 
 #include <fmt/format.h>
 
@@ -29,7 +30,7 @@ class Verlet final : public Integrator<D> {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       v0_[i] = p.velocity[i];
-      p.density[i] += (0.5 * dt) * r.density_rate[i];
+      if (s.integrate_density) p.density[i] += (0.5 * dt) * r.density_rate[i];
       p.position[i] += (0.5 * dt) * transport(s, i);
       if (s.velocity_dependent) p.velocity[i] += (0.5 * dt) * r.acceleration[i];
     }
@@ -40,6 +41,7 @@ class Verlet final : public Integrator<D> {
       p.position[i] += (0.5 * dt) * transport(s, i);
     }
     s.evaluate(RatePart::Continuity);
+    if (!s.integrate_density) return;  // the continuity pass summed it at x_{n+1}
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) p.density[i] += (0.5 * dt) * r.density_rate[i];
   }
@@ -67,7 +69,7 @@ class PredictorCorrector final : public Integrator<D> {
       rho0_[i] = p.density[i];
       p.position[i] += (0.5 * dt) * transport(s, i);
       p.velocity[i] += (0.5 * dt) * r.acceleration[i];
-      p.density[i] += (0.5 * dt) * r.density_rate[i];
+      if (s.integrate_density) p.density[i] += (0.5 * dt) * r.density_rate[i];
     }
     s.evaluate(RatePart::All);
 #pragma omp parallel for schedule(static)
@@ -75,7 +77,7 @@ class PredictorCorrector final : public Integrator<D> {
       const Vec<D> u_half = transport(s, i);
       p.position[i] = x0_[i] + dt * u_half;
       p.velocity[i] = v0_[i] + dt * r.acceleration[i];
-      p.density[i] = rho0_[i] + dt * r.density_rate[i];
+      if (s.integrate_density) p.density[i] = rho0_[i] + dt * r.density_rate[i];
     }
   }
 
@@ -121,11 +123,11 @@ class Rk4 final : public Integrator<D> {
         if (stage < 3) {
           p.position[i] = x0_[i] + stage_dt[stage] * u;
           p.velocity[i] = v0_[i] + stage_dt[stage] * r.acceleration[i];
-          p.density[i] = rho0_[i] + stage_dt[stage] * r.density_rate[i];
+          if (s.integrate_density) p.density[i] = rho0_[i] + stage_dt[stage] * r.density_rate[i];
         } else {
           p.position[i] = x0_[i] + dx_acc_[i];
           p.velocity[i] = v0_[i] + dv_acc_[i];
-          p.density[i] = rho0_[i] + drho_acc_[i];
+          if (s.integrate_density) p.density[i] = rho0_[i] + drho_acc_[i];
         }
       }
     }

@@ -51,12 +51,22 @@ Solver<D>::Solver(Case<D> c)
   grid_ = CellGrid<D>(grid_region(case_.boundaries, list_radius_), list_radius_,
                       case_.boundaries.periodic_axes());
   forces_ = make_pair_forces(cfg);
+  traits_ = formulation(cfg.formulation).traits;
   integrator_ = integrator(cfg.integrator).make();
   surface_tension_ = make_surface_tension(cfg);
   // Room for the mirror particles of a few layers, so ghosts rarely reallocate.
   p.reserve(p.fluid_count * 2 + 64);
 
   rebuild();
+  if (traits_.density_by_summation) {
+    // rho = m sigma: the scene's initial density defines the mass, m_i = rho_i / sigma_i, so
+    // that the summation starts from the scene's state (on a lattice sigma differs from
+    // 1/dx^2 by the kernel's lattice-sum error, which would otherwise offset every pressure).
+    ghosts_.update(p, eos_);
+    forces_->number_density({p, list_}, number_density_);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < p.fluid_count; ++i) p.mass[i] = p.density[i] / number_density_[i];
+  }
   evaluate(RatePart::All);
   scan_and_limit();
 }
@@ -78,11 +88,30 @@ void Solver<D>::wrap_periodic() {
 }
 
 template <int D>
+NeighbourContext<D> Solver<D>::context() const {
+  return {case_.particles, list_, &ghosts_,
+          traits_.number_density ? number_density_.data() : nullptr};
+}
+
+template <int D>
 void Solver<D>::prepare_sources() {
   Particles<D>& p = case_.particles;
   // No wrapping here: the list's periodic shifts were computed for the positions
   // at its build, so particles wrap only in rebuild() (they overshoot a periodic
   // side by less than half the skin until then).
+  if (traits_.number_density) {
+    // sigma_i = sum_j W_ij needs the images at their current positions first (their
+    // pressure is refreshed below); an image's sigma is its source's (the mirror image of
+    // its neighbourhood). With the density by summation, rho_i = m_i sigma_i.
+    ghosts_.update(p, eos_);
+    forces_->number_density({p, list_}, number_density_);
+    for (std::size_t k = 0; k < ghosts_.images(); ++k)
+      number_density_[p.fluid_count + k] = number_density_[ghosts_.source(k)];
+    if (traits_.density_by_summation) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < p.fluid_count; ++i) p.density[i] = p.mass[i] * number_density_[i];
+    }
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.fluid_count; ++i)
     p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
@@ -92,7 +121,7 @@ void Solver<D>::prepare_sources() {
 template <int D>
 void Solver<D>::evaluate(RatePart part) {
   prepare_sources();
-  const NeighbourContext<D> context{case_.particles, list_};
+  const NeighbourContext<D> context = this->context();
   forces_->evaluate(context, rates_, part);
   if (surface_tension_ && part != RatePart::Continuity) surface_tension_->add(context, ghosts_, rates_);
   // A right-hand side is counted once: by its momentum part.
@@ -106,7 +135,7 @@ void Solver<D>::evaluate(RatePart part) {
 template <int D>
 void Solver<D>::reinitialise() {
   prepare_sources();
-  const NeighbourContext<D> context{case_.particles, list_};
+  const NeighbourContext<D> context = this->context();
   reinitialise_density(case_.physics, context, reinit_density_);
   Particles<D>& p = case_.particles;
   std::copy(reinit_density_.begin(), reinit_density_.end(), p.density.begin());
@@ -245,18 +274,33 @@ bool Solver<D>::step(double dt_max) {
     if (!scan_and_limit()) return false;
   }
   const double dt = std::min(stable_dt_, dt_max);
-  Stepping<D> stepping{p, rates_, [this](RatePart part) { evaluate(part); }, cfg.xsph(),
-                       cfg.artificial_viscosity() || cfg.laminar_viscosity()};
+  Stepping<D> stepping{p,
+                       rates_,
+                       [this](RatePart part) { evaluate(part); },
+                       cfg.xsph(),
+                       cfg.artificial_viscosity() || cfg.laminar_viscosity(),
+                       !traits_.density_by_summation};
   integrator_->step(stepping, dt);
   rates_fresh_ = false;
+  if (traits_.light_phase_transport_velocity) {
+    // Rezavand et al. 2020: the light phase's transport-velocity shift, once per step, at
+    // the step's final positions (the images follow them first).
+    ghosts_.update(p, eos_);
+    if (forces_->light_phase_shift(context(), dt, shift_)) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < p.fluid_count; ++i) p.position[i] += shift_[i];
+    }
+  }
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
   if (!reflect_through_walls()) return false;
   ++limit_counts_[static_cast<int>(active_limit_)];
 
+  // A summed density (rho = m sigma) is already a kernel sum: re-initialising it would be
+  // undone by the next evaluation, so it is skipped.
   if (cfg.density_reinit != DensityReinit::None && cfg.density_reinit_interval > 0 &&
-      steps_ % cfg.density_reinit_interval == 0)
+      steps_ % cfg.density_reinit_interval == 0 && !traits_.density_by_summation)
     reinitialise();
   return scan_and_limit();
 }

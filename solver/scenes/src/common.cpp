@@ -51,6 +51,17 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
          "XSPH correction epsilon as in the seed paper (eps/2 sum m_j/rhobar (u_j-u_i) W); 0 = off")
       .at_least(0.0)
       .at_most(2.0);
+  s.real("density_diffusion", 0.0, "-",
+         "delta-SPH density diffusion delta (Antuono et al. 2010, 2012), within each phase, with "
+         "the renormalised density gradient; 0.1 is the usual value; 0 = off; not with hu_adams "
+         "(density by summation)")
+      .at_least(0.0)
+      .at_most(1.0);
+  s.real("interface_epsilon", 0.05, "-",
+         "formulation grenier only: the interface repulsion eps (|p_i| V_i^2 + |p_j| V_j^2) "
+         "between phases (Grenier et al. 2009; 0.05 is GPUSPH's default)")
+      .at_least(0.0)
+      .at_most(1.0);
   s.integer("density_reinit_interval", d.density_reinit_interval, "steps",
             "re-initialise the density every N steps (0 = never), within each phase")
       .at_least(0);
@@ -144,6 +155,8 @@ CommonParameters CommonParameters::read(const ParameterSet& p) {
   c.artificial_viscosity_alpha = p.real("artificial_viscosity_alpha");
   c.artificial_viscosity_beta = p.real("artificial_viscosity_beta");
   c.xsph_epsilon = p.real("xsph_epsilon");
+  c.density_diffusion = p.real("density_diffusion");
+  c.interface_epsilon = p.real("interface_epsilon");
   c.density_reinit_interval = static_cast<int>(p.integer("density_reinit_interval"));
   c.density_reinit = c.density_reinit_interval == 0                   ? DensityReinit::None
                      : p.string("density_reinit_method") == "shepard" ? DensityReinit::Shepard
@@ -181,6 +194,8 @@ PhysicsConfig<2> CommonParameters::physics(double dx, double rho_heavy) const {
   c.artificial_viscosity_alpha = artificial_viscosity_alpha;
   c.artificial_viscosity_beta = artificial_viscosity_beta;
   c.xsph_epsilon = xsph_epsilon;
+  c.density_diffusion = density_diffusion;
+  c.interface_epsilon = interface_epsilon;
   c.density_reinit = density_reinit;
   c.density_reinit_interval = density_reinit_interval;
   c.surface_tension = surface_tension;

@@ -29,7 +29,7 @@ struct NumericsDefaults {
 };
 
 // formulation, kernel, h_over_dx, integrator, cfl, artificial viscosity, XSPH,
-// density re-initialisation, t_end, output.*.
+// density diffusion, the interface term of grenier, density re-initialisation, t_end, output.*.
 void declare_numerics(ParameterSchema& schema, const NumericsDefaults& defaults);
 
 // The two-phase EOS as a scene declares it: each default is a value or a rule
@@ -66,6 +66,8 @@ struct CommonParameters {
   double cfl = 0.25;
   double artificial_viscosity_alpha = 0.0, artificial_viscosity_beta = 0.0;
   double xsph_epsilon = 0.0;
+  double density_diffusion = 0.0;   // delta-SPH delta; 0 = off
+  double interface_epsilon = 0.05;  // grenier's interface term
   DensityReinit density_reinit = DensityReinit::None;
   int density_reinit_interval = 0;
   OutputSchedule output;

@@ -45,6 +45,8 @@ struct PhysicsConfig {
   double artificial_viscosity_alpha = 0.0;  // Monaghan (1992) Pi_ij
   double artificial_viscosity_beta = 0.0;
   double xsph_epsilon = 0.0;                // the seed paper's XSPH; 0 = off
+  double density_diffusion = 0.0;   // delta of delta-SPH (terms/density_diffusion.hpp); 0 = off
+  double interface_epsilon = 0.05;  // Grenier et al. interface repulsion (formulation grenier)
 
   DensityReinit density_reinit = DensityReinit::None;
   int density_reinit_interval = 0;          // steps; 0 = never
@@ -71,6 +73,7 @@ struct PhysicsConfig {
     return false;
   }
   bool xsph() const { return xsph_epsilon != 0.0; }
+  bool density_diffusion_on() const { return density_diffusion != 0.0; }
   double support() const { return support_factor(kernel) * h; }
   bool surface_tension_on() const { return surface_tension > 0.0; }
   bool cohesion() const {

@@ -27,11 +27,20 @@ struct Rates {
   }
 };
 
+template <int D>
+class GhostGenerator;
+
 // What the pair loop reads, in one place.
 template <int D>
 struct NeighbourContext {
   const Particles<D>& particles;
   const NeighbourList<D>& neighbours;
+  // The mirror particles' generator (null: the sources beyond fluid_count are not mirror
+  // images, e.g. the frame of a verification set), for the pre-passes that mirror a field.
+  const GhostGenerator<D>* ghosts = nullptr;
+  // sigma_i = sum_j W_ij of every particle (fluid, then mirror), for the formulations that
+  // weight by the number density (FormulationTraits::number_density); null otherwise.
+  const double* number_density = nullptr;
 };
 
 // Which part of the right-hand side a pass computes: the Verlet scheme needs
@@ -48,6 +57,15 @@ class PairForces {
   virtual ~PairForces() = default;
   // Overwrites the part of `out` that `part` names, for the fluid particles.
   virtual void evaluate(const NeighbourContext<D>& context, Rates<D>& out, RatePart part) = 0;
+  // The number density sigma_i = sum_j W_ij (self included, every phase and mirror) of the
+  // fluid particles, into sigma[0, fluid_count): the pass that precedes the loop of the
+  // formulations with FormulationTraits::number_density.
+  virtual void number_density(const NeighbourContext<D>& context, std::vector<double>& sigma) = 0;
+  // The transport-velocity position shift of the light phase (Rezavand et al. 2020) for a
+  // step dt, into shift[0, fluid_count) (zero elsewhere); FormulationTraits::
+  // light_phase_transport_velocity. Returns false (and leaves shift alone) for other formulations.
+  virtual bool light_phase_shift(const NeighbourContext<D>& context, double dt,
+                                 std::vector<Vec<D>>& shift) = 0;
 };
 
 // The pair loop of the configuration's formulation (from the registry), kernel

@@ -22,6 +22,7 @@
 
 #include "sph/case.hpp"
 #include "sph/cell_grid.hpp"
+#include "sph/formulations/formulation.hpp"
 #include "sph/integrators/integrator.hpp"
 #include "sph/neighbour_list.hpp"
 #include "sph/stability_monitor.hpp"
@@ -63,6 +64,7 @@ class Solver {
 
  private:
   void evaluate(RatePart part);  // rates_ (the part named) at the current state
+  NeighbourContext<D> context() const;  // what the pair loop and the passes read
   void prepare_sources();  // pressure and mirror particles from the current state
   void wrap_periodic();
   void rebuild();          // reorder by cell, choose mirror particles, build the neighbour list
@@ -78,6 +80,9 @@ class Solver {
   double list_radius_ = 0.0;
   std::vector<Vec<D>> built_position_;
   std::unique_ptr<PairForces<D>> forces_;
+  FormulationTraits traits_;            // what the formulation needs around the loop
+  std::vector<double> number_density_;  // sigma of every particle (number-density formulations)
+  std::vector<Vec<D>> shift_;           // the light phase's transport-velocity shift
   std::unique_ptr<SurfaceTension<D>> surface_tension_;  // null when sigma = 0
   StabilityMonitor<D> monitor_;
   std::vector<Eos> eos_;

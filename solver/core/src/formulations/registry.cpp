@@ -7,7 +7,10 @@
 
 #include "sph/detail/formulation_entry.hpp"
 #include "sph/formulations/colagrossi_landrini.hpp"
+#include "sph/formulations/grenier.hpp"
+#include "sph/formulations/hu_adams.hpp"
 #include "sph/formulations/monaghan.hpp"
+#include "sph/formulations/rezavand_riemann.hpp"
 
 namespace sph {
 namespace {
@@ -16,6 +19,9 @@ std::vector<FormulationEntry>& registry() {
   static std::vector<FormulationEntry> all = {
       detail::formulation_entry<formulations::ColagrossiLandrini>(),
       detail::formulation_entry<formulations::Monaghan>(),
+      detail::formulation_entry<formulations::HuAdams>(),
+      detail::formulation_entry<formulations::Grenier>(),
+      detail::formulation_entry<formulations::RezavandRiemann>(),
   };
   return all;
 }

@@ -117,12 +117,15 @@ class ParticleSet {
   Particles<2>& particles() { return particles_; }
   const Particles<2>& particles() const { return particles_; }
   const NeighbourList<2>& neighbours() const { return neighbours_; }
+  // sigma_i = sum_j W_ij of every particle (positions only), for the number-density formulations.
+  const std::vector<double>& number_density() const { return number_density_; }
 
  private:
   SetSpec spec_;
   Particles<2> particles_;
   CellGrid<2> grid_;
   NeighbourList<2> neighbours_;
+  std::vector<double> number_density_;
   Interface interface_ = Interface::Straight;
   double density_ratio_ = 1.0;
 };

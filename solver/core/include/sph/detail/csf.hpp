@@ -1,12 +1,15 @@
 #pragma once
 // The continuum surface stress (sph/surface_tension.hpp) in a formulation's own
-// weighting: the stress enters exactly as eqs. 8 / 11 treat -p I. Included by
-// the formulations' registration (detail/formulation_entry.hpp).
+// weighting: the stress enters exactly as eqs. 8 / 11 treat -p I (and, for the
+// number-density weighting, as Hu & Adams 2006 write it: (T_i V_i^2 + T_j V_j^2)/m_i,
+// V = 1/sigma). Included by the formulations' registration (detail/formulation_entry.hpp).
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "sph/surface_tension.hpp"
+#include "sph/terms/weighting.hpp"
 
 namespace sph::detail {
 
@@ -17,6 +20,10 @@ class Csf final : public SurfaceTension<D> {
 
   void add(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts,
            Rates<D>& out) override {
+    if constexpr (Weighting::uses_number_density)
+      if (!context.number_density)
+        throw std::logic_error(
+            "csf: this formulation weights by the number density, which is missing");
     if (context.neighbours.periodic()) return run<true>(context, ghosts, out);
     return run<false>(context, ghosts, out);
   }
@@ -52,7 +59,10 @@ class Csf final : public SurfaceTension<D> {
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
         const double c_jump = colour_i ? -1.0 : 1.0;  // c_j - c_i
-        n += (c_jump * p.mass[j] / p.density[j] * kernel_.gradient_factor(std::sqrt(r2))) * d;
+        if constexpr (Weighting::uses_number_density)  // V_j = 1/sigma_j
+          n += (c_jump / context.number_density[j] * kernel_.gradient_factor(std::sqrt(r2))) * d;
+        else
+          n += (c_jump * p.mass[j] / p.density[j] * kernel_.gradient_factor(std::sqrt(r2))) * d;
       }
       gradient_[i] = n;
     }
@@ -69,7 +79,12 @@ class Csf final : public SurfaceTension<D> {
         for (int b = 0; b < D; ++b) {
           double t = 0.0;
           if (magnitude > 0.0) t = sigma_ * ((a == b ? magnitude : 0.0) - n[a] * n[b] / magnitude);
-          T[a][b] = Weighting::pressure_term(t, p.density[j]);
+          if constexpr (Weighting::uses_number_density) {  // T V^2, V = 1/sigma
+            const double V = 1.0 / context.number_density[j];
+            T[a][b] = t * V * V;
+          } else {
+            T[a][b] = Weighting::pressure_term(t, p.density[j]);
+          }
         }
     }
 
@@ -86,12 +101,20 @@ class Csf final : public SurfaceTension<D> {
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
         const Tensor& Tj = stress_[j];
-        const double f =
-            Weighting::weight(p.mass[j], p.density[j]) * kernel_.gradient_factor(std::sqrt(r2));
+        double f;
+        if constexpr (Weighting::uses_number_density)
+          f = kernel_.gradient_factor(std::sqrt(r2));
+        else
+          f = Weighting::weight(p.mass[j], p.density[j]) * kernel_.gradient_factor(std::sqrt(r2));
         for (int a = 0; a < D; ++a)
           for (int b = 0; b < D; ++b) sum[a] += f * (Ti[a][b] + Tj[a][b]) * d[b];
       }
-      out.acceleration[i] += (-Weighting::pressure_scale(p.density[i])) * sum;
+      // Number density (Hu & Adams 2006, their stress form): a_i += (1/m_i) sum_j (T_i V_i^2 + T_j
+      // V_j^2) . grad W_ij.
+      if constexpr (Weighting::uses_number_density)
+        out.acceleration[i] += (1.0 / p.mass[i]) * sum;
+      else
+        out.acceleration[i] += (-Weighting::pressure_scale(p.density[i])) * sum;
     }
   }
 

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "sph/detail/csf.hpp"
+#include "sph/detail/formulation_types.hpp"
 #include "sph/formulations/formulation.hpp"
 #include "sph/kernel.hpp"
 #include "sph/rates.hpp"
@@ -35,8 +36,15 @@ std::unique_ptr<SurfaceTension<2>> make_csf_of(const PhysicsConfig<2>& config) {
 template <class Formulation>
 FormulationEntry formulation_entry() {
   using W = typename Formulation::Weighting;
-  return {Formulation::info, {&W::operator_volume, &W::pressure_magnitude}, &make_pair_forces_of<Formulation>,
-          &make_csf_of<Formulation>};
+  using Types = FormulationTypes<Formulation>;
+  FormulationEntry entry;
+  entry.info = Formulation::info;
+  entry.operators = {&W::operator_volume, &W::pressure_magnitude,
+                     Types::operators_density_ratio_independent};
+  entry.traits = {Types::number_density, Types::summation, Types::light_phase_transport_velocity};
+  entry.make_pair_forces = &make_pair_forces_of<Formulation>;
+  entry.make_csf = &make_csf_of<Formulation>;
+  return entry;
 }
 
 }  // namespace sph::detail

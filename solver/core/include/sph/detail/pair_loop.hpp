@@ -3,20 +3,36 @@
 // list that evaluates every enabled pair term of a formulation (terms/*.hpp).
 // Instantiated per (formulation, kernel) in generated translation units
 // (solver/core/CMakeLists.txt), so they compile in parallel; within one, per
-// combination of the optional terms, so a term that is off is not compiled in.
+// combination of the optional terms a part of the right-hand side reads (the
+// momentum part sees the viscosities, the continuity part XSPH and the density
+// diffusion), so a term that is off is not compiled in.
+//
+// Besides the loop, the passes that precede it, each only for what needs it:
+//   number density   sigma_i = sum_j W_ij (FormulationTraits::number_density; the solver
+//                    runs it and mirrors it, before the pressure: rho = m sigma may follow)
+//   density gradient the renormalised <grad rho>_i of delta-SPH, within each phase, before
+//                    every continuity part while density_diffusion is on
+// and after the step the light phase's transport-velocity shift (Rezavand et al. 2020).
 //
 // Gather form: each fluid particle sums its own neighbours in the list's fixed
 // order, so the result does not depend on the number of threads.
+
+#include <fmt/format.h>
 
 #include <array>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
+#include <vector>
 
+#include "sph/boundaries.hpp"
 #include "sph/constants.hpp"
+#include "sph/detail/formulation_types.hpp"
 #include "sph/kernel.hpp"
 #include "sph/rates.hpp"
 #include "sph/terms/continuity.hpp"
+#include "sph/terms/density_diffusion.hpp"
 #include "sph/terms/pressure_gradient.hpp"
 #include "sph/terms/viscosity.hpp"
 #include "sph/terms/xsph.hpp"
@@ -24,184 +40,426 @@
 namespace sph::detail {
 
 // The optional terms a case switches on.
-template <bool ArtificialViscosity, bool LaminarViscosity, bool Xsph>
+template <bool ArtificialViscosity, bool LaminarViscosity, bool Xsph, bool DensityDiffusion>
 struct Options {
   static constexpr bool artificial_viscosity = ArtificialViscosity;
   static constexpr bool laminar_viscosity = LaminarViscosity;
   static constexpr bool xsph = Xsph;
+  static constexpr bool density_diffusion = DensityDiffusion;
 };
 
-template <int D, class Kernel, class Formulation, class Opt>
-class PairLoop final : public PairForces<D> {
-  using Weighting = typename Formulation::Weighting;
-  using Density = typename Formulation::Density;
-  using Pressure = typename Formulation::Pressure;
-  using Xsph = terms::Xsph<Weighting, typename Formulation::XsphFilter>;
-  using Source = terms::Source<D>;
-  using Target = terms::Target<D>;
+// The source record: the common fields, the mass where w is not m/rho, the delta-SPH fields
+// while the density diffusion is on.
+template <int D, bool Mass, bool Gradient>
+struct SourceFor {
+  using type = terms::Source<D>;
+};
+template <int D>
+struct SourceFor<D, true, false> {
+  using type = terms::Source<D, terms::MassField>;
+};
+template <int D>
+struct SourceFor<D, false, true> {
+  using type = terms::Source<D, terms::DensityGradientField<D>>;
+};
+template <int D>
+struct SourceFor<D, true, true> {
+  using type = terms::Source<D, terms::MassField, terms::DensityGradientField<D>>;
+};
 
- public:
-  explicit PairLoop(const PhysicsConfig<D>& config)
+// Everything the loops of one formulation and kernel read: the terms (built from the
+// configuration), the per-phase tables and the scratch of the passes.
+template <int D, class Kernel, class Formulation>
+struct LoopState {
+  using Types = FormulationTypes<Formulation>;
+  using Weighting = typename Types::Weighting;
+  using Xsph = terms::Xsph<Weighting, typename Types::XsphFilter>;
+
+  explicit LoopState(const PhysicsConfig<D>& config)
       : kernel_(config.h),
         gravity_(config.gravity),
+        pressure_(config),
         artificial_viscosity_{config.h, viscous_regularisation * config.h * config.h,
                               config.artificial_viscosity_alpha, config.artificial_viscosity_beta},
         laminar_viscosity_{viscous_regularisation * config.h * config.h},
-        xsph_{config.xsph_epsilon} {
+        xsph_{config.xsph_epsilon},
+        diffusion_{config.density_diffusion * config.h} {
     if (config.phases.size() > max_phases)
       throw std::invalid_argument("phases: at most 4 phases are supported");
     for (std::size_t a = 0; a < config.phases.size(); ++a) {
       sound_speed_[a] = config.phases[a].eos.sound_speed0();
       dynamic_viscosity_[a] = config.phases[a].dynamic_viscosity();
+      eos_[a] = config.phases[a].eos;
+      heaviest_ = std::max(heaviest_, config.phases[a].eos.rho0());
+    }
+    phase_count_ = config.phases.size();
+  }
+
+  KernelEvaluator<Kernel, D> kernel_;
+  Vec<D> gravity_;
+  typename Types::Density density_{};
+  typename Types::Pressure pressure_;
+  terms::ArtificialViscosity<Weighting> artificial_viscosity_;
+  typename Types::Viscosity laminar_viscosity_;
+  Xsph xsph_;
+  terms::DensityDiffusion diffusion_;
+  std::array<double, max_phases> sound_speed_{};
+  std::array<double, max_phases> dynamic_viscosity_{};
+  std::array<Eos, max_phases> eos_{};
+  double heaviest_ = 0.0;
+  std::size_t phase_count_ = 0;
+  std::vector<Vec<D>> density_gradient_;  // delta-SPH pre-pass, every particle
+  // The gathered source records, without and with the delta-SPH fields (kept: no
+  // allocation per step).
+  std::vector<typename SourceFor<D, Types::number_density, false>::type> sources_;
+  std::vector<typename SourceFor<D, Types::number_density, true>::type> sources_with_gradient_;
+};
+
+// Separation x_i - x_j of a list entry (periodic image shift applied).
+template <int D, bool Periodic>
+Vec<D> separation(const Particles<D>& p, const NeighbourList<D>& list, std::size_t i,
+                  std::uint32_t entry) {
+  Vec<D> d = p.position[i] - p.position[NeighbourList<D>::index(entry)];
+  if constexpr (Periodic) d -= list.shifts()[NeighbourList<D>::code(entry)];
+  return d;
+}
+
+// sigma_i = sum_j W_ij over the whole list of i (self included).
+template <int D, class Kernel, class F, bool Periodic>
+void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,
+                         std::vector<double>& sigma) {
+  const Particles<D>& p = context.particles;
+  const NeighbourList<D>& list = context.neighbours;
+  sigma.resize(p.size());
+#pragma omp parallel for schedule(static, 256)
+  for (std::size_t i = 0; i < p.fluid_count; ++i) {
+    double s = 0.0;
+    for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
+      const Vec<D> d = separation<D, Periodic>(p, list, i, list.entries()[e]);
+      s += state.kernel_.value(std::sqrt(norm2(d)));  // 0 beyond the support
+    }
+    sigma[i] = s;
+  }
+}
+
+// delta-SPH: <grad rho>_i = L_i sum_{j same phase} (rho_j - rho_i) grad W_ij V_j,
+// L_i = [sum_{j same phase} x_ji (x) grad W_ij V_j]^-1 (symmetric: -F V x_ij x_ij^T).
+// Where the matrix is singular (|det| below 1e-6 of the product of its diagonal: fewer than
+// two independent same-phase directions) the gradient is set to zero, leaving the
+// Molteni-Colagrossi term. Mirror particles: the source's gradient mirrored, except its
+// hydrostatic part rho g/c^2, which continues through the wall as the images' pressure does
+// (boundaries.hpp): g_image = M (g - h) + h, h = rho_i g / c(rho_i)^2.
+template <int D, class Kernel, class F, bool Periodic>
+void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context) {
+  static_assert(D == 2, "the density-gradient pre-pass is written for 2D");
+  const Particles<D>& p = context.particles;
+  const NeighbourList<D>& list = context.neighbours;
+  std::vector<Vec<D>>& g = state.density_gradient_;
+  g.assign(p.size(), Vec<D>{});
+#pragma omp parallel for schedule(static, 256)
+  for (std::size_t i = 0; i < p.fluid_count; ++i) {
+    const PhaseId phase = p.phase[i];
+    const double rho_i = p.density[i];
+    double a00 = 0.0, a01 = 0.0, a11 = 0.0, b0 = 0.0, b1 = 0.0;
+    for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
+      const std::uint32_t entry = list.entries()[e];
+      const std::uint32_t j = NeighbourList<D>::index(entry);
+      if (p.phase[j] != phase) continue;
+      const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
+      const double FV =
+          state.kernel_.gradient_factor(std::sqrt(norm2(d))) * p.mass[j] / p.density[j];
+      a00 -= FV * d[0] * d[0];
+      a01 -= FV * d[0] * d[1];
+      a11 -= FV * d[1] * d[1];
+      const double c = (p.density[j] - rho_i) * FV;
+      b0 += c * d[0];
+      b1 += c * d[1];
+    }
+    const double det = a00 * a11 - a01 * a01;
+    if (std::abs(det) > 1e-6 * std::abs(a00 * a11)) {
+      g[i][0] = (a11 * b0 - a01 * b1) / det;
+      g[i][1] = (a00 * b1 - a01 * b0) / det;
     }
   }
+  if (!context.ghosts) return;
+  const GhostGenerator<D>& ghosts = *context.ghosts;
+  const bool hydrostatic = norm2(state.gravity_) > 0.0;
+  for (std::size_t k = 0; k < ghosts.images(); ++k) {
+    const std::uint32_t s = ghosts.source(k);
+    Vec<D> h{};
+    if (hydrostatic) {
+      const double c = state.eos_[p.phase[s]].sound_speed(p.density[s]);
+      h = (p.density[s] / (c * c)) * state.gravity_;
+    }
+    g[p.fluid_count + k] = ghosts.mirror_vector(k, g[s] - h) + h;
+  }
+}
+
+// The loop over the neighbours of every fluid particle, for the part (Momentum,
+// Continuity) and the optional terms Opt. `keep_xsph`: the XSPH velocity is stored (the
+// momentum part leaves the last continuity part's in place).
+template <class Opt, bool Momentum, bool Continuity, bool Periodic, int D, class Kernel, class F>
+void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context, Rates<D>& out,
+               bool keep_xsph) {
+  using Types = FormulationTypes<F>;
+  using Weighting = typename Types::Weighting;
+  constexpr bool xsph = Opt::xsph && Continuity;
+  constexpr bool diffusion = Opt::density_diffusion && Continuity;
+  constexpr bool viscous = Momentum && (Opt::artificial_viscosity || Opt::laminar_viscosity);
+  using Source = typename SourceFor<D, Types::number_density, diffusion>::type;
+  using Target = terms::Target<D>;
+  const Particles<D>& p = context.particles;
+  if constexpr (diffusion) density_gradient_pass<D, Kernel, F, Periodic>(state, context);
+
+  // Gather the source records.
+  std::vector<Source>& source = [&]() -> std::vector<Source>& {
+    if constexpr (diffusion)
+      return state.sources_with_gradient_;
+    else
+      return state.sources_;
+  }();
+  source.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    Source& s = source[j];
+    for (int a = 0; a < D; ++a) {
+      s.x[a] = p.position[j][a];
+      s.u[a] = p.velocity[j][a];
+    }
+    if constexpr (Types::number_density) {
+      s.w = Weighting::volume(context.number_density[j]);
+      s.P = Weighting::pressure_term_of_volume(p.pressure[j], s.w);
+      s.m = p.mass[j];
+    } else {
+      s.w = Weighting::weight(p.mass[j], p.density[j]);
+      s.P = Weighting::pressure_term(p.pressure[j], p.density[j]);
+    }
+    s.rho = p.density[j];
+    s.c = state.sound_speed_[p.phase[j]];
+    s.mu = state.dynamic_viscosity_[p.phase[j]];
+    s.phase = p.phase[j];
+    if constexpr (diffusion) {
+      s.volume = p.mass[j] / p.density[j];
+      for (int a = 0; a < D; ++a) s.density_gradient[a] = state.density_gradient_[j][a];
+    }
+  }
+  out.resize(p.fluid_count, keep_xsph);
+
+  const Source* src = source.data();
+  const NeighbourList<D>& list = context.neighbours;
+  const std::uint32_t* entries = list.entries();
+  // A local copy in plain doubles, gathered by the vectorised loop.
+  double shifts[NeighbourList<D>::max_shifts][D];
+  for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
+    for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
+  const std::size_t fluid = p.fluid_count;
+  const double support2 = state.kernel_.support2();
+  const auto& kernel = state.kernel_;
+  const auto& density_term = state.density_;
+  const auto& pressure_term = state.pressure_;
+  const auto& artificial_viscosity = state.artificial_viscosity_;
+  const auto& laminar_viscosity = state.laminar_viscosity_;
+  const auto& xsph_term = state.xsph_;
+  const auto& diffusion_term = state.diffusion_;
+  std::uint64_t pairs = 0;
+
+#pragma omp parallel for schedule(static, 256) reduction(+ : pairs)
+  for (std::size_t i = 0; i < fluid; ++i) {
+    Target ti;
+    for (int a = 0; a < D; ++a) {
+      ti.x[a] = p.position[i][a];
+      ti.u[a] = p.velocity[i][a];
+    }
+    ti.rho = src[i].rho;
+    ti.P = src[i].P;
+    ti.w = src[i].w;
+    ti.m = p.mass[i];
+    ti.phase = p.phase[i];
+    ti.c = state.sound_speed_[ti.phase];
+    ti.mu = state.dynamic_viscosity_[ti.phase];
+    ti.phase_real = ti.phase;
+    double gi[3] = {0.0, 0.0, 0.0};  // <grad rho>_i (density diffusion)
+    if constexpr (diffusion)
+      for (int a = 0; a < D; ++a) gi[a] = src[i].density_gradient[a];
+    // Named scalar accumulators, one per channel component (the third is unused
+    // in 2D), so that the loop vectorises: one lane per neighbour.
+    double density_sum = 0.0, diffusion_sum = 0.0;
+    double ps0 = 0.0, ps1 = 0.0, ps2 = 0.0;  // pressure
+    double dv0 = 0.0, dv1 = 0.0, dv2 = 0.0;  // viscous
+    double xs0 = 0.0, xs1 = 0.0, xs2 = 0.0;  // XSPH
+    std::uint64_t pairs_i = 0;
+    const std::uint32_t first = list.begin(i), last = list.end(i);
+
+#pragma omp simd reduction(+ : density_sum, diffusion_sum, pairs_i, ps0, ps1, ps2, dv0, dv1, dv2, xs0, xs1, xs2)
+    for (std::uint32_t e = first; e < last; ++e) {
+      const std::uint32_t entry = entries[e];
+      const Source& s = src[entry & NeighbourList<D>::index_mask];
+      double d[3] = {0.0, 0.0, 0.0}, uij[3] = {0.0, 0.0, 0.0};  // x_ij, u_ij
+      double r2 = 0.0, ud = 0.0;
+      for (int a = 0; a < D; ++a) {
+        d[a] = ti.x[a] - s.x[a];
+        if constexpr (Periodic) d[a] -= shifts[entry >> NeighbourList<D>::index_bits][a];
+        uij[a] = ti.u[a] - s.u[a];
+        r2 += d[a] * d[a];
+        ud += uij[a] * d[a];
+      }
+      pairs_i += r2 < support2;
+      const double dist = std::sqrt(r2);
+      const double grad = kernel.gradient_factor(dist);  // 0 beyond the support
+      if constexpr (Continuity) density_sum += density_term.pair(ti, s, ud, dist, grad);
+      if constexpr (diffusion) {
+        double g_dot_x = 0.0;
+        for (int a = 0; a < D; ++a) g_dot_x += (gi[a] + s.density_gradient[a]) * d[a];
+        diffusion_sum += diffusion_term.pair(ti, s, g_dot_x, grad);
+      }
+      if constexpr (Momentum) {
+        const double f = pressure_term.pair(ti, s, ud, dist, grad);
+        ps0 += f * d[0];
+        ps1 += f * d[1];
+        ps2 += f * d[2];
+      }
+      if constexpr (viscous) {
+        double along_x = 0.0, along_u = 0.0;  // viscous force = along_x x_ij + along_u u_ij
+        if constexpr (Opt::artificial_viscosity)
+          along_x = artificial_viscosity.pair(ti, s, ud, r2, grad);
+        if constexpr (Opt::laminar_viscosity) along_u = laminar_viscosity.pair(ti, s, r2, grad);
+        dv0 += along_x * d[0] + along_u * uij[0];
+        dv1 += along_x * d[1] + along_u * uij[1];
+        dv2 += along_x * d[2] + along_u * uij[2];
+      }
+      if constexpr (xsph) {
+        const double factor = xsph_term.pair(ti, s, kernel.value(dist));
+        xs0 -= factor * uij[0];
+        xs1 -= factor * uij[1];
+        xs2 -= factor * uij[2];
+      }
+    }
+    const double pressure_sum[3] = {ps0, ps1, ps2}, viscous_sum[3] = {dv0, dv1, dv2},
+                 xsph_sum[3] = {xs0, xs1, xs2};
+    pairs += pairs_i;
+    if constexpr (Continuity) {
+      if constexpr (diffusion)
+        out.density_rate[i] =
+            density_term.finish(ti, density_sum) + diffusion_term.finish(ti, diffusion_sum);
+      else
+        out.density_rate[i] = density_term.finish(ti, density_sum);
+    }
+    if constexpr (Momentum) {
+      const double scale = pressure_term.scale(ti);
+      for (int a = 0; a < D; ++a)
+        out.acceleration[i][a] = scale * pressure_sum[a] + viscous_sum[a] + state.gravity_[a];
+    }
+    if constexpr (xsph)
+      for (int a = 0; a < D; ++a) out.xsph_velocity[i][a] = xsph_term.finish(xsph_sum[a]);
+  }
+  out.pair_count = pairs;
+}
+
+// Rezavand et al. 2020, the transport-velocity correction of the light phase, once per
+// step as SPHinXsys (2021) applies it: every particle of a phase lighter than the heaviest
+// moves by
+//   dx_i = (dt^2/2) a_b,i,   a_b,i = -(2 p_b / rho_i) sum_j V_j grad W_ij  (all neighbours),
+//   p_b = 10 rho0_k U_k^2,   U_k the phase's current largest speed,
+// towards where the kernel sum is even (positions only: no momentum). The other phases stay.
+template <int D, class Kernel, class F, bool Periodic>
+void light_phase_shift_pass(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,
+                            double dt, std::vector<Vec<D>>& shift) {
+  const Particles<D>& p = context.particles;
+  const NeighbourList<D>& list = context.neighbours;
+  std::array<double, max_phases> speed2{};
+  for (std::size_t i = 0; i < p.fluid_count; ++i)  // serial: a max is order-independent anyway
+    speed2[p.phase[i]] = std::max(speed2[p.phase[i]], norm2(p.velocity[i]));
+  std::array<double, max_phases> factor{};  // dt^2 p_b (0 for the heaviest phase)
+  for (std::size_t k = 0; k < state.phase_count_; ++k)
+    if (state.eos_[k].rho0() < state.heaviest_)
+      factor[k] = dt * dt * 10.0 * state.eos_[k].rho0() * speed2[k];
+  shift.assign(p.fluid_count, Vec<D>{});
+#pragma omp parallel for schedule(static, 256)
+  for (std::size_t i = 0; i < p.fluid_count; ++i) {
+    const double f = factor[p.phase[i]];
+    if (f == 0.0) continue;
+    Vec<D> sum{};
+    for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
+      const std::uint32_t entry = list.entries()[e];
+      const std::uint32_t j = NeighbourList<D>::index(entry);
+      const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
+      sum += (state.kernel_.gradient_factor(std::sqrt(norm2(d))) * p.mass[j] / p.density[j]) * d;
+    }
+    shift[i] = (-f / p.density[i]) * sum;
+  }
+}
+
+template <int D, class Kernel, class Formulation, class Opt>
+class PairLoop final : public PairForces<D> {
+  using Types = FormulationTypes<Formulation>;
+  // The options each part reads: the momentum part is the same loop whatever XSPH and the
+  // density diffusion, the continuity part whatever the viscosities (fewer instantiations).
+  using MomentumOpt = Options<Opt::artificial_viscosity, Opt::laminar_viscosity, false, false>;
+  using ContinuityOpt = Options<false, false, Opt::xsph, Opt::density_diffusion>;
+
+ public:
+  explicit PairLoop(const PhysicsConfig<D>& config) : state_(config) {}
 
   void evaluate(const NeighbourContext<D>& context, Rates<D>& out, RatePart part) override {
     if (context.neighbours.periodic()) return dispatch<true>(context, out, part);
     return dispatch<false>(context, out, part);
   }
+  void number_density(const NeighbourContext<D>& context, std::vector<double>& sigma) override {
+    if (context.neighbours.periodic())
+      return number_density_pass<D, Kernel, Formulation, true>(state_, context, sigma);
+    return number_density_pass<D, Kernel, Formulation, false>(state_, context, sigma);
+  }
+  bool light_phase_shift(const NeighbourContext<D>& context, double dt,
+                         std::vector<Vec<D>>& shift) override {
+    if constexpr (Types::light_phase_transport_velocity) {
+      if (context.neighbours.periodic())
+        light_phase_shift_pass<D, Kernel, Formulation, true>(state_, context, dt, shift);
+      else
+        light_phase_shift_pass<D, Kernel, Formulation, false>(state_, context, dt, shift);
+      return true;
+    }
+    return false;
+  }
 
  private:
   template <bool Periodic>
   void dispatch(const NeighbourContext<D>& context, Rates<D>& out, RatePart part) {
+    if constexpr (Types::number_density)
+      if (!context.number_density)
+        throw std::logic_error(
+            "pair loop: this formulation needs the number density (FormulationTraits)");
     switch (part) {
-      case RatePart::All: return loop<true, true, Periodic>(context, out);
-      case RatePart::Momentum: return loop<true, false, Periodic>(context, out);
-      case RatePart::Continuity: return loop<false, true, Periodic>(context, out);
+      case RatePart::All:
+        return pair_loop<Opt, true, true, Periodic>(state_, context, out, Opt::xsph);
+      case RatePart::Momentum:
+        return pair_loop<MomentumOpt, true, false, Periodic>(state_, context, out, Opt::xsph);
+      case RatePart::Continuity:
+        return pair_loop<ContinuityOpt, false, true, Periodic>(state_, context, out, Opt::xsph);
     }
   }
 
-  void gather_sources(const Particles<D>& p) {
-    source_.resize(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::size_t j = 0; j < p.size(); ++j) {
-      Source& s = source_[j];
-      for (int a = 0; a < D; ++a) {
-        s.x[a] = p.position[j][a];
-        s.u[a] = p.velocity[j][a];
-      }
-      s.w = Weighting::weight(p.mass[j], p.density[j]);
-      s.P = Weighting::pressure_term(p.pressure[j], p.density[j]);
-      s.rho = p.density[j];
-      s.c = sound_speed_[p.phase[j]];
-      s.mu = dynamic_viscosity_[p.phase[j]];
-      s.phase = p.phase[j];
-    }
-  }
-
-  // Periodic: entries may refer to a periodic image (x_j + shift); without
-  // periodic axes the shift is never looked up.
-  template <bool Momentum, bool Continuity, bool Periodic>
-  void loop(const NeighbourContext<D>& context, Rates<D>& out) {
-    constexpr bool xsph = Opt::xsph && Continuity;
-    constexpr bool viscous = Momentum && (Opt::artificial_viscosity || Opt::laminar_viscosity);
-    const Particles<D>& p = context.particles;
-    gather_sources(p);
-    out.resize(p.fluid_count, Opt::xsph);
-
-    const Source* src = source_.data();
-    const NeighbourList<D>& list = context.neighbours;
-    const std::uint32_t* entries = list.entries();
-    // A local copy in plain doubles, gathered by the vectorised loop.
-    double shifts[NeighbourList<D>::max_shifts][D];
-    for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
-      for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
-    const std::size_t fluid = p.fluid_count;
-    const double support2 = kernel_.support2();
-    std::uint64_t pairs = 0;
-
-#pragma omp parallel for schedule(static, 256) reduction(+ : pairs)
-    for (std::size_t i = 0; i < fluid; ++i) {
-      Target ti;
-      for (int a = 0; a < D; ++a) {
-        ti.x[a] = p.position[i][a];
-        ti.u[a] = p.velocity[i][a];
-      }
-      ti.rho = src[i].rho;
-      ti.P = src[i].P;
-      ti.phase = p.phase[i];
-      ti.c = sound_speed_[ti.phase];
-      ti.mu = dynamic_viscosity_[ti.phase];
-      ti.phase_real = ti.phase;
-      // Named scalar accumulators, one per channel component (the third is unused
-      // in 2D), so that the loop vectorises: one lane per neighbour.
-      double density_sum = 0.0;
-      double ps0 = 0.0, ps1 = 0.0, ps2 = 0.0;  // pressure
-      double dv0 = 0.0, dv1 = 0.0, dv2 = 0.0;  // viscous
-      double xs0 = 0.0, xs1 = 0.0, xs2 = 0.0;  // XSPH
-      std::uint64_t pairs_i = 0;
-      const std::uint32_t first = list.begin(i), last = list.end(i);
-
-#pragma omp simd reduction(+ : density_sum, pairs_i, ps0, ps1, ps2, dv0, dv1, dv2, xs0, xs1, xs2)
-      for (std::uint32_t e = first; e < last; ++e) {
-        const std::uint32_t entry = entries[e];
-        const Source& s = src[entry & NeighbourList<D>::index_mask];
-        double d[3] = {0.0, 0.0, 0.0}, uij[3] = {0.0, 0.0, 0.0};  // x_ij, u_ij
-        double r2 = 0.0, ud = 0.0;
-        for (int a = 0; a < D; ++a) {
-          d[a] = ti.x[a] - s.x[a];
-          if constexpr (Periodic) d[a] -= shifts[entry >> NeighbourList<D>::index_bits][a];
-          uij[a] = ti.u[a] - s.u[a];
-          r2 += d[a] * d[a];
-          ud += uij[a] * d[a];
-        }
-        pairs_i += r2 < support2;
-        const double dist = std::sqrt(r2);
-        const double grad = kernel_.gradient_factor(dist);  // 0 beyond the support
-        if constexpr (Continuity) density_sum += density_.pair(s, ud, grad);
-        if constexpr (Momentum) {
-          const double f = pressure_.pair(ti, s, grad);
-          ps0 += f * d[0];
-          ps1 += f * d[1];
-          ps2 += f * d[2];
-        }
-        if constexpr (viscous) {
-          double along_x = 0.0, along_u = 0.0;  // viscous force = along_x x_ij + along_u u_ij
-          if constexpr (Opt::artificial_viscosity) along_x = artificial_viscosity_.pair(ti, s, ud, r2, grad);
-          if constexpr (Opt::laminar_viscosity) along_u = laminar_viscosity_.pair(ti, s, r2, grad);
-          dv0 += along_x * d[0] + along_u * uij[0];
-          dv1 += along_x * d[1] + along_u * uij[1];
-          dv2 += along_x * d[2] + along_u * uij[2];
-        }
-        if constexpr (xsph) {
-          const double factor = xsph_.pair(ti, s, kernel_.value(dist));
-          xs0 -= factor * uij[0];
-          xs1 -= factor * uij[1];
-          xs2 -= factor * uij[2];
-        }
-      }
-      const double pressure_sum[3] = {ps0, ps1, ps2}, viscous_sum[3] = {dv0, dv1, dv2},
-                   xsph_sum[3] = {xs0, xs1, xs2};
-      pairs += pairs_i;
-      if constexpr (Continuity) out.density_rate[i] = density_.finish(ti, density_sum);
-      if constexpr (Momentum) {
-        const double scale = pressure_.scale(ti);
-        for (int a = 0; a < D; ++a)
-          out.acceleration[i][a] = scale * pressure_sum[a] + viscous_sum[a] + gravity_[a];
-      }
-      if constexpr (xsph)
-        for (int a = 0; a < D; ++a) out.xsph_velocity[i][a] = xsph_.finish(xsph_sum[a]);
-    }
-    out.pair_count = pairs;
-  }
-
-  KernelEvaluator<Kernel, D> kernel_;
-  Vec<D> gravity_;
-  Density density_{};
-  Pressure pressure_{};
-  terms::ArtificialViscosity<Weighting> artificial_viscosity_;
-  terms::LaminarViscosity<Weighting> laminar_viscosity_;
-  Xsph xsph_;
-  std::array<double, max_phases> sound_speed_{};
-  std::array<double, max_phases> dynamic_viscosity_{};
-  std::vector<Source> source_;
+  LoopState<D, Kernel, Formulation> state_;
 };
 
 // The loop for the configuration's optional terms (the one place they are branched on).
+template <class Formulation, class Kernel, int D, bool AV, bool Visc, bool Xsph>
+std::unique_ptr<PairForces<D>> pick_diffusion(const PhysicsConfig<D>& c) {
+  if (c.density_diffusion_on()) {
+    if constexpr (FormulationTypes<Formulation>::summation)
+      throw std::invalid_argument(fmt::format(
+          "density_diffusion: formulation '{}' sums its density (rho = m sigma): there is no "
+          "continuity equation to diffuse; set density_diffusion = 0",
+          Formulation::info.name));
+    else
+      return std::make_unique<PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, true>>>(c);
+  }
+  return std::make_unique<PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, false>>>(c);
+}
+
 template <class Formulation, class Kernel, int D, bool AV, bool Visc>
 std::unique_ptr<PairForces<D>> pick_xsph(const PhysicsConfig<D>& c) {
-  if (c.xsph()) return std::make_unique<PairLoop<D, Kernel, Formulation, Options<AV, Visc, true>>>(c);
-  return std::make_unique<PairLoop<D, Kernel, Formulation, Options<AV, Visc, false>>>(c);
+  if (c.xsph()) return pick_diffusion<Formulation, Kernel, D, AV, Visc, true>(c);
+  return pick_diffusion<Formulation, Kernel, D, AV, Visc, false>(c);
 }
 
 template <class Formulation, class Kernel, int D, bool AV>

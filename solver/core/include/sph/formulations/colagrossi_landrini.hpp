@@ -23,6 +23,7 @@ struct ColagrossiLandrini {
   using Density = terms::Continuity<Weighting>;
   using Pressure = terms::PressureGradient<terms::SeparablePressure<Weighting>>;
   using XsphFilter = terms::SamePhaseNeighbours;
+  static constexpr bool operators_density_ratio_independent = true;  // V_j = m_j/rho_j
 };
 
 }  // namespace sph::formulations

@@ -28,6 +28,9 @@ struct Stepping {
   std::function<void(RatePart)> evaluate;
   bool xsph = false;                // positions move with u + rates.xsph_velocity
   bool velocity_dependent = false;  // some force depends on the velocity (viscosities)
+  // false: the density is a summation (FormulationTraits::density_by_summation), set by every
+  // evaluation; rates.density_rate is its time derivative, reported, and must not be integrated.
+  bool integrate_density = true;
 };
 
 template <int D>

@@ -16,7 +16,10 @@
 // Terms return plain doubles, never vectors, so the loop vectorises with one
 // lane per neighbour (named scalar reductions: GCC vectorises those, not
 // reductions over structs or arrays). The pair scalars are
-//   ud = u_ij . x_ij,  r2 = |x_ij|^2,  grad = (dW/dr)/r (grad_i W_ij = grad x_ij),  W = W_ij.
+//   ud = u_ij . x_ij,  r2 = |x_ij|^2,  r = |x_ij|,  grad = (dW/dr)/r (grad_i W_ij = grad x_ij),
+//   W = W_ij.
+// Terms are templates on the target and source types (the source record grows
+// by the extra fields a formulation or an optional term needs, see `Source`).
 
 #include <cstdint>
 
@@ -33,8 +36,10 @@ enum class Part { Momentum, Continuity };
 
 // One neighbour as the loop gathers it (2D: 80 bytes, in cache-line-friendly order).
 // `w` and `P` are the formulation's weight and pressure term of the particle.
-template <int D>
-struct Source {
+// `Extra...` are records of fields that only some formulations or optional terms
+// read (below); they are empty bases when absent, so the record keeps its size.
+template <int D, class... Extra>
+struct Source : Extra... {
   double x[D], u[D];
   double w, P, rho;
   double c;      // reference sound speed of the phase
@@ -42,11 +47,25 @@ struct Source {
   double phase;  // as a double, so the vectorised loop can compare it
 };
 
+// Extra source fields.
+// The particle's own mass, where the weight w is not m/rho (number-density volumes).
+struct MassField {
+  double m;
+};
+// delta-SPH density diffusion: V = m/rho and the renormalised density gradient.
+template <int D>
+struct DensityGradientField {
+  double volume;
+  double density_gradient[D];
+};
+
 // The target particle i.
 template <int D>
 struct Target {
   double x[D], u[D];
   double rho, P;
+  double w;  // the formulation's weight of i (its volume in the number-density formulations)
+  double m;  // mass
   double c, mu;
   PhaseId phase;
   double phase_real;  // phase as a double, to compare with Source::phase

@@ -6,6 +6,7 @@
 
 #include "sph/constants.hpp"
 #include "sph/terms/pair.hpp"
+#include "sph/terms/weighting.hpp"
 
 namespace sph::terms {
 
@@ -19,13 +20,13 @@ struct ArtificialViscosity {
   static constexpr ViscousDirection direction = ViscousDirection::AlongSeparation;
   double h, eta2, alpha, beta;
 
-  template <int D>
-  double pair(const Target<D>& i, const Source<D>& j, double ud, double r2, double grad) const {
+  template <class T, class S>
+  double pair(const T& i, const S& j, double ud, double r2, double grad) const {
     const double rho_sum = i.rho + j.rho;
     const double a = h * std::min(ud, 0.0) / ((r2 + eta2) * rho_sum);
     const double c_bar = 0.5 * (i.c + j.c);
     const double pi = 2.0 * a * (-alpha * c_bar + beta * a * rho_sum);
-    return -Weighting::mass(j.w, j.rho) * pi * grad;
+    return -source_mass<Weighting>(j) * pi * grad;
   }
 };
 
@@ -39,10 +40,29 @@ struct LaminarViscosity {
   static constexpr ViscousDirection direction = ViscousDirection::AlongVelocity;
   double eta2;
 
-  template <int D>
-  double pair(const Target<D>& i, const Source<D>& j, double r2, double grad) const {
+  template <class T, class S>
+  double pair(const T& i, const S& j, double r2, double grad) const {
     const double mu_pair = 4.0 * i.mu * j.mu / std::max(i.mu + j.mu, 1e-300);
-    return Weighting::mass(j.w, j.rho) * mu_pair / (i.rho * j.rho) * grad * r2 / (r2 + eta2);
+    return source_mass<Weighting>(j) * mu_pair / (i.rho * j.rho) * grad * r2 / (r2 + eta2);
+  }
+};
+
+// Hu & Adams 2006, the inter-particle-averaged shear viscosity of their multi-phase method:
+//   a_i += (1/m_i) sum_j eta_ij (V_i^2 + V_j^2) (1/r)(dW/dr) u_ij,  eta_ij = 2 eta_i eta_j/(eta_i +
+//   eta_j)
+// with the number-density volumes V = 1/sigma (w). No regularisation: (1/r) dW/dr is the
+// kernel's gradient factor, finite at r = 0. Within a phase (V_i = V_j = m/rho) it is the
+// Morris term above with eta = 0, term by term. Symmetric in i, j: momentum is conserved.
+struct InterParticleViscosity {
+  static constexpr Channel channel = Channel::Viscous;
+  static constexpr Part part = Part::Momentum;
+  static constexpr ViscousDirection direction = ViscousDirection::AlongVelocity;
+  double eta2;  // unused (the common constructor's argument)
+
+  template <class T, class S>
+  double pair(const T& i, const S& j, double /*r2*/, double grad) const {
+    const double eta_pair = 2.0 * i.mu * j.mu / std::max(i.mu + j.mu, 1e-300);
+    return eta_pair * (i.w * i.w + j.w * j.w) / i.m * grad;
   }
 };
 

@@ -9,18 +9,26 @@
 //   Colagrossi-Landrini (eqs. 10, 11)   w_j = V_j = m_j / rho_j,  P_j = p_j
 //       d rho_i/dt = rho_i sum_j V_j u_ij . grad W_ij
 //       a_i = -(1/rho_i) sum_j (p_i + p_j) grad W_ij V_j
+//
+// and the number-density formulations (Hu & Adams 2006, Grenier et al. 2009) weight by
+// the volume of the particle number density, sigma_i = sum_j W_ij over every neighbour:
+//   NumberDensity                 w_j = V_j = 1/sigma_j,  P_j = p_j V_j
+//       m_i a_i = -sum_j (p_i V_i^2 + p_j V_j^2) grad W_ij     (terms/pressure_gradient.hpp)
+
+#include "sph/formulations/formulation.hpp"
 
 namespace sph::terms {
 
 // Besides the fields, each weighting states its operators on a frozen particle
-// set, for the operator verification: the volume V_ij of its divergence and
-// gradient (div u_i = -sum_j V_ij u_ij . grad W_ij), and the size of its
-// pressure pair term times rho_i (for the rounding bound of the sums).
+// set, for the operator verification (OperatorWeights in formulations/formulation.hpp):
+// the volume V_ij of its divergence and gradient (div u_i = -sum_j V_ij u_ij . grad W_ij),
+// and the size of its pressure pair term times rho_i (for the rounding bound of the sums).
 
 struct MassWeighting {
-  static double operator_volume(double m_j, double /*rho_j*/, double rho_i) { return m_j * (1.0 / rho_i); }
-  static double pressure_magnitude(double abs_p_i, double rho_i, double abs_p_j, double m_j, double rho_j) {
-    return m_j * abs_p_i * (1.0 / rho_i) + rho_i * (m_j / rho_j * abs_p_j / rho_j);
+  static constexpr bool uses_number_density = false;
+  static double operator_volume(const OperatorPair& q) { return q.m_j * (1.0 / q.rho_i); }
+  static double pressure_magnitude(const OperatorPair& q) {
+    return q.m_j * q.abs_p_i * (1.0 / q.rho_i) + q.rho_i * (q.m_j / q.rho_j * q.abs_p_j / q.rho_j);
   }
   static double weight(double mass, double /*rho*/) { return mass; }
   static double mass(double weight, double /*rho*/) { return weight; }
@@ -30,9 +38,10 @@ struct MassWeighting {
 };
 
 struct VolumeWeighting {
-  static double operator_volume(double m_j, double rho_j, double /*rho_i*/) { return m_j / rho_j; }
-  static double pressure_magnitude(double abs_p_i, double /*rho_i*/, double abs_p_j, double m_j, double rho_j) {
-    return (abs_p_i + abs_p_j) * (m_j / rho_j);
+  static constexpr bool uses_number_density = false;
+  static double operator_volume(const OperatorPair& q) { return q.m_j / q.rho_j; }
+  static double pressure_magnitude(const OperatorPair& q) {
+    return (q.abs_p_i + q.abs_p_j) * (q.m_j / q.rho_j);
   }
   static double weight(double mass, double rho) { return mass / rho; }
   static double mass(double weight, double rho) { return weight * rho; }
@@ -40,5 +49,31 @@ struct VolumeWeighting {
   static double finish_density_rate(double sum, double rho_i) { return rho_i * sum; }  // eq. 10
   static double pressure_scale(double rho_i) { return -1.0 / rho_i; }                  // eq. 11
 };
+
+// Volumes from the number density (Hu & Adams 2006): V_j = 1/sigma_j, which does not see
+// the masses, so a density jump does not enter the volumes. The gather reads sigma from the
+// number-density pass; the mass is a field of its own (MassField), since here w != m/rho
+// when the density is not the summation m sigma (Grenier et al.). The divergence of these
+// formulations uses the target's own volume (d(m_i sigma_i)/dt = m_i sum_j u_ij . grad W_ij).
+struct NumberDensityWeighting {
+  static constexpr bool uses_number_density = true;
+  static double operator_volume(const OperatorPair& q) { return 1.0 / q.sigma_i; }
+  // rho_i/m_i (|p_i| V_i^2 + |p_j| V_j^2)
+  static double pressure_magnitude(const OperatorPair& q) {
+    return q.rho_i / q.m_i *
+           (q.abs_p_i / (q.sigma_i * q.sigma_i) + q.abs_p_j / (q.sigma_j * q.sigma_j));
+  }
+  static double volume(double sigma) { return 1.0 / sigma; }
+  static double pressure_term_of_volume(double p, double volume) { return p * volume; }
+};
+
+// The mass of a source record, whatever the weighting.
+template <class Weighting, class S>
+double source_mass(const S& j) {
+  if constexpr (Weighting::uses_number_density)
+    return j.m;
+  else
+    return Weighting::mass(j.w, j.rho);
+}
 
 }  // namespace sph::terms

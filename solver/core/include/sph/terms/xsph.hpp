@@ -5,20 +5,21 @@
 // (Colagrossi-Landrini, so that the light phase is not dragged by the heavy one).
 
 #include "sph/terms/pair.hpp"
+#include "sph/terms/weighting.hpp"
 
 namespace sph::terms {
 
 struct AllNeighbours {
-  template <int D>
-  static double admit(const Target<D>&, const Source<D>&) {
+  template <class T, class S>
+  static double admit(const T&, const S&) {
     return 1.0;
   }
   static constexpr bool filters = false;
 };
 
 struct SamePhaseNeighbours {
-  template <int D>
-  static double admit(const Target<D>& i, const Source<D>& j) {
+  template <class T, class S>
+  static double admit(const T& i, const S& j) {
     return j.phase == i.phase_real;
   }
   static constexpr bool filters = true;
@@ -31,9 +32,9 @@ struct Xsph {
   double epsilon;
 
   // The coefficient of (u_j - u_i).
-  template <int D>
-  double pair(const Target<D>& i, const Source<D>& j, double W) const {
-    double factor = Weighting::mass(j.w, j.rho) / (i.rho + j.rho) * W;
+  template <class T, class S>
+  double pair(const T& i, const S& j, double W) const {
+    double factor = source_mass<Weighting>(j) / (i.rho + j.rho) * W;
     if constexpr (Filter::filters) factor *= Filter::admit(i, j);
     return factor;
   }

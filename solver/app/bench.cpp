@@ -67,9 +67,21 @@ std::string measure(int particles, int threads, const BenchOptions& o) {
   }
   const std::size_t n = solver.particles().fluid_count;
   const double memory = (peak_rss_kib() - rss_before) * 1024.0 / n;
-  return fmt::format("{:>9} {:>7} {:>6} {:>9.3f} {:>14.3e} {:>14.3e} {:>10.1f} {:>10.0f}{}", n, threads,
-                     o.steps, wall, n * o.steps / wall, pairs / wall, pairs / (evals * n), memory,
-                     solver.instability() ? "  (unstable!)" : "");
+  std::string line =
+      fmt::format("{:>9} {:>7} {:>6} {:>9.3f} {:>14.3e} {:>14.3e} {:>10.1f} {:>10.0f}{}", n, threads,
+                  o.steps, wall, n * o.steps / wall, pairs / wall, pairs / (evals * n), memory,
+                  solver.instability() ? "  (unstable!)" : "");
+  if (o.memory) {
+    double total = 0.0;
+    for (const MemoryUse& use : solver.memory_use()) {
+      line += fmt::format("\n{:>12.1f}  {}", double(use.bytes) / n, use.owner);
+      total += double(use.bytes) / n;
+    }
+    line += fmt::format("\n{:>12.1f}  allocated by the solver (the rest of the peak resident set: "
+                        "the heap's and the scene's)",
+                        total);
+  }
+  return line;
 }
 
 }  // namespace

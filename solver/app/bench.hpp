@@ -10,6 +10,7 @@ struct BenchOptions {
   int steps = 100;
   int repeats = 3;
   std::string formulation = "colagrossi_landrini";
+  bool memory = false;  // also the solver's arrays by owner, in bytes per fluid particle
 };
 
 // Prints one line per (particle count, thread count); returns the exit code.

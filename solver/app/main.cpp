@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_options.steps, "time steps per measurement")->capture_default_str();
   bench->add_option("--repeats", bench_options.repeats, "measurements per configuration (the fastest is shown)")->capture_default_str();
   bench->add_option("--formulation", bench_options.formulation, "formulation")->capture_default_str();
+  bench->add_flag("--memory", bench_options.memory, "also the solver's arrays by owner (bytes per fluid particle)");
 
   try {
     app.parse(argc, argv);

@@ -208,9 +208,8 @@ ParticleSet::ParticleSet(const SetSpec& spec) : spec_(spec) {
     const KernelEvaluator<decltype(k), 2> W(h());
     for (std::size_t i = 0; i < framed; ++i) {
       double s = 0.0;
-      for (std::uint32_t e = all.begin(i); e < all.end(i); ++e)
-        s += W.value(norm(particles_.position[i] -
-                          particles_.position[NeighbourList<2>::index(all.entries()[e])]));
+      for (const std::uint32_t entry : all.neighbours(i))
+        s += W.value(norm(particles_.position[i] - particles_.position[NeighbourList<2>::index(entry)]));
       number_density_[i] = s;
     }
   });
@@ -297,8 +296,9 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
     const double fi = p.pressure[i];  // f for the gradient (the solver is not called), p otherwise
     Vec2 gradient{};
     double magnitude = 0.0;
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      const std::uint32_t j = NeighbourList<2>::index(list.entries()[k]);  // no periodic shifts
+    const auto neighbours = list.neighbours(i);
+    for (const std::uint32_t entry : neighbours) {
+      const std::uint32_t j = NeighbourList<2>::index(entry);  // no periodic shifts
       const Vec2 d = xi - p.position[j];
       const double r2 = norm2(d);
       const double F = kernel.gradient_factor(std::sqrt(r2));  // grad_i W_ij = F d
@@ -324,7 +324,7 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
       }
     }
     e.term_magnitude[i] = magnitude;
-    e.neighbour_count[i] = list.end(i) - list.begin(i);
+    e.neighbour_count[i] = neighbours.size();
     if constexpr (Op == Operator::Gradient) e.value[i] = gradient;
   }
 }

@@ -46,6 +46,8 @@ class Verlet final : public Integrator<D> {
     for (std::size_t i = 0; i < n; ++i) p.density[i] += (0.5 * dt) * r.density_rate[i];
   }
 
+  std::size_t bytes() const override { return bytes_of(v0_); }
+
  private:
   std::vector<Vec<D>> v0_;
 };
@@ -80,6 +82,8 @@ class PredictorCorrector final : public Integrator<D> {
       if (s.integrate_density) p.density[i] = rho0_[i] + dt * r.density_rate[i];
     }
   }
+
+  std::size_t bytes() const override { return bytes_of(x0_, v0_, rho0_); }
 
  private:
   std::vector<Vec<D>> x0_, v0_;
@@ -131,6 +135,10 @@ class Rk4 final : public Integrator<D> {
         }
       }
     }
+  }
+
+  std::size_t bytes() const override {
+    return bytes_of(x0_, v0_, dx_acc_, dv_acc_) + bytes_of(rho0_, drho_acc_);
   }
 
  private:

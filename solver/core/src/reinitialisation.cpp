@@ -38,10 +38,10 @@ void reinitialise_with(const PhysicsConfig<D>& config, const NeighbourContext<D>
         beta = A.inverse().col(0);
         mass_sum = 0.0;
       }
-      for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-        const std::uint32_t j = NeighbourList<D>::index(list.entries()[e]);
+      for (const std::uint32_t entry : list.neighbours(i)) {
+        const std::uint32_t j = NeighbourList<D>::index(entry);
         if (p.phase[j] != phase_i) continue;
-        const Vec<D> d = p.position[i] - p.position[j] - list.shifts()[NeighbourList<D>::code(list.entries()[e])];
+        const Vec<D> d = p.position[i] - p.position[j] - list.shifts()[NeighbourList<D>::code(entry)];
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
         const double W = kernel.value(std::sqrt(r2));

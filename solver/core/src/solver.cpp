@@ -1,6 +1,8 @@
 #include "sph/solver.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -54,8 +56,8 @@ Solver<D>::Solver(Case<D> c)
   traits_ = formulation(cfg.formulation).traits;
   integrator_ = integrator(cfg.integrator).make();
   surface_tension_ = make_surface_tension(cfg);
-  // Room for the mirror particles of a few layers, so ghosts rarely reallocate.
-  p.reserve(p.fluid_count * 2 + 64);
+  // Room for mirror particles up to a quarter of the fluid; more reallocate once.
+  p.reserve(p.fluid_count + p.fluid_count / 4 + 64);
 
   rebuild();
   if (traits_.density_by_summation) {
@@ -142,13 +144,16 @@ void Solver<D>::reinitialise() {
   rates_fresh_ = false;
 }
 
-template <class T>
-static void apply_permutation(const std::vector<std::uint32_t>& permutation, std::vector<T>& v,
-                              std::vector<T>& scratch) {
-  if (v.size() < permutation.size()) return;  // a field that is not in use
-  scratch.resize(permutation.size());
-  for (std::size_t k = 0; k < permutation.size(); ++k) scratch[k] = v[permutation[k]];
-  std::copy(scratch.begin(), scratch.end(), v.begin());
+// v[k] = v[permutation[k]] for k < n, through one buffer of n vectors shared by every field.
+template <class T, int D>
+static void apply_permutation(const std::uint32_t* permutation, std::size_t n, std::vector<T>& v,
+                              std::vector<Vec<D>>& scratch) {
+  static_assert(std::is_trivially_copyable_v<T> && sizeof(T) <= sizeof(Vec<D>));
+  if (v.size() < n) return;  // a field that is not in use
+  scratch.resize(n);
+  auto* out = reinterpret_cast<std::byte*>(scratch.data());
+  for (std::size_t k = 0; k < n; ++k) std::memcpy(out + k * sizeof(T), &v[permutation[k]], sizeof(T));
+  std::memcpy(v.data(), out, n * sizeof(T));
 }
 
 // Sorts the fluid particles by cell (neighbours close in memory), chooses the
@@ -159,19 +164,21 @@ void Solver<D>::rebuild() {
   p.resize_ghosts(0);
   wrap_periodic();
   grid_.build(p.position.data(), p.fluid_count);
-  permutation_.assign(grid_.order().begin(), grid_.order().begin() + p.fluid_count);
-  const auto& perm = permutation_;
-  apply_permutation(perm, p.position, vec_scratch_);
-  apply_permutation(perm, p.velocity, vec_scratch_);
-  apply_permutation(perm, p.density, scalar_scratch_);
-  apply_permutation(perm, p.pressure, scalar_scratch_);
-  apply_permutation(perm, p.mass, scalar_scratch_);
-  apply_permutation(perm, p.phase, phase_scratch_);
-  apply_permutation(perm, p.id, id_scratch_);
-  for (auto& tag : case_.tags) apply_permutation(perm, tag.values, scalar_scratch_);
-  apply_permutation(perm, rates_.acceleration, vec_scratch_);
-  apply_permutation(perm, rates_.density_rate, scalar_scratch_);
-  apply_permutation(perm, rates_.xsph_velocity, vec_scratch_);
+  // The positions at the last build are dead until the end of this one: their array is the
+  // reorder buffer meanwhile (one array less at the peak).
+  const std::uint32_t* perm = grid_.order().data();  // the fluid only, sorted by cell
+  const std::size_t n = p.fluid_count;
+  apply_permutation(perm, n, p.position, built_position_);
+  apply_permutation(perm, n, p.velocity, built_position_);
+  apply_permutation(perm, n, p.density, built_position_);
+  apply_permutation(perm, n, p.pressure, built_position_);
+  apply_permutation(perm, n, p.mass, built_position_);
+  apply_permutation(perm, n, p.phase, built_position_);
+  apply_permutation(perm, n, p.id, built_position_);
+  for (auto& tag : case_.tags) apply_permutation(perm, n, tag.values, built_position_);
+  apply_permutation(perm, n, rates_.acceleration, built_position_);
+  apply_permutation(perm, n, rates_.density_rate, built_position_);
+  apply_permutation(perm, n, rates_.xsph_velocity, built_position_);
 
   ghosts_.select(p);
 #pragma omp parallel for schedule(static)
@@ -303,6 +310,28 @@ bool Solver<D>::step(double dt_max) {
       steps_ % cfg.density_reinit_interval == 0 && !traits_.density_by_summation)
     reinitialise();
   return scan_and_limit();
+}
+
+template <int D>
+std::vector<MemoryUse> Solver<D>::memory_use() const {
+  const Particles<D>& p = case_.particles;
+  std::size_t tags = 0;
+  for (const auto& tag : case_.tags) tags += bytes_of(tag.values);
+  return {
+      {"particles", bytes_of(p.position, p.velocity) + bytes_of(p.density, p.pressure, p.mass) +
+                        bytes_of(p.phase) + bytes_of(p.id)},
+      {"scene tags", tags},
+      {"neighbour list", list_.bytes()},
+      {"cell grid", grid_.bytes()},
+      {"mirror particles' selection", ghosts_.bytes()},
+      {"pair loop (source records, pre-passes)", forces_->bytes()},
+      {"rates", bytes_of(rates_.acceleration, rates_.xsph_velocity) + bytes_of(rates_.density_rate)},
+      {"integrator", integrator_->bytes()},
+      {"positions at the last rebuild (its reorder buffer meanwhile)", bytes_of(built_position_)},
+      {"number density, light-phase shift, re-initialisation",
+       bytes_of(number_density_, reinit_density_) + bytes_of(shift_)},
+      {"surface tension", surface_tension_ ? surface_tension_->bytes() : 0},
+  };
 }
 
 template class Solver<2>;

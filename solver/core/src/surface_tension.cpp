@@ -34,6 +34,7 @@ class Cohesion final : public SurfaceTension<D> {
     return run<false>(context, out);
   }
   const std::vector<Vec<D>>& colour_gradient() const override { return empty_; }
+  std::size_t bytes() const override { return 0; }
 
  private:
   template <bool Periodic>
@@ -45,8 +46,7 @@ class Cohesion final : public SurfaceTension<D> {
 #pragma omp parallel for schedule(static, 256)
     for (std::size_t i = 0; i < p.fluid_count; ++i) {
       Vec<D> sum{};
-      for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-        const std::uint32_t entry = list.entries()[e];
+      for (const std::uint32_t entry : list.neighbours(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if (p.phase[j] != p.phase[i]) continue;
         Vec<D> d = p.position[i] - p.position[j];

@@ -195,6 +195,10 @@ class GhostGenerator {
   // source as the image sees it (components along the mirrored axes reversed).
   std::uint32_t source(std::size_t k) const { return source_[k]; }
   std::size_t images() const { return source_.size(); }
+  std::size_t bytes() const {
+    return offset_.capacity() * sizeof(std::uint32_t) + source_.capacity() * sizeof(std::uint32_t) +
+           mirror_.capacity();
+  }
   Vec<D> mirror_vector(std::size_t k, Vec<D> v) const {
     for (int a = 0; a < D; ++a)
       if (mirror_[k] >> a & 1) v[a] = -v[a];
@@ -230,7 +234,7 @@ class GhostGenerator {
   Vec<D> gravity_;
   bool any_wall_ = false;
   bool hydrostatic_ = false;
-  std::vector<std::size_t> offset_;
+  std::vector<std::uint32_t> offset_;  // per fluid particle: its first image
   std::vector<std::uint32_t> source_;
   std::vector<std::uint8_t> mirror_;
 };

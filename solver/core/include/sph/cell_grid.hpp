@@ -99,6 +99,10 @@ class CellGrid {
   }
 
   const std::vector<std::uint32_t>& order() const { return order_; }
+  std::size_t bytes() const {
+    return (cell_start_.capacity() + cursor_.capacity() + cell_of_.capacity() + order_.capacity()) *
+           sizeof(std::uint32_t);
+  }
   std::uint32_t cell_begin(std::size_t c) const { return cell_start_[c]; }
   std::uint32_t cell_end(std::size_t c) const { return cell_start_[c + 1]; }
 

@@ -5,11 +5,20 @@
 // passes of a Verlet step, and several steps, share one search. Entries of a
 // target are in the cell-sweep order, so sums over them are deterministic.
 //
+// Storage is a bit mask, not a list of indices: the candidates of a target are
+// the particles of its cell's neighbour ranges (the same for every target of a
+// cell), and one bit per candidate says whether it is within the radius. With
+// ~100 candidates of which ~35 are neighbours that is 16 bytes a particle instead
+// of 140; `neighbours(i)` decodes the entries of one target, in the same order.
+//
 // An entry packs the source index (low 27 bits) with the code of its periodic
 // image shift (high 5 bits): image position = x_j + shift(code).
 
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -29,60 +38,131 @@ class NeighbourList {
     if (grid.order().size() >= (std::size_t(1) << index_bits))
       throw std::length_error("neighbour list: too many particles");
     const double radius2 = radius * radius;
-    offset_.resize(targets + 1);
     make_shift_table(grid.region());
     periodic_ = grid.any_periodic();
-    const std::uint32_t* order = grid.order().data();
+    order_.assign(grid.order().begin(), grid.order().end());
+    const std::uint32_t* order = order_.data();
+    const std::size_t cells = grid.cell_count();
 
-    // Count, scan, fill: two sweeps, so the list is written in place and in order.
-    for (int fill = 0; fill < 2; ++fill) {
-      if (fill) {
-        offset_[0] = 0;
-        for (std::size_t i = 0; i < targets; ++i) offset_[i + 1] += offset_[i];
-        entries_.resize(offset_[targets]);
-      }
-#pragma omp parallel for schedule(dynamic, 8)
-      for (std::size_t cell = 0; cell < grid.cell_count(); ++cell) {
-        const std::uint32_t first = grid.cell_begin(cell), last = grid.cell_end(cell);
-        if (first == last) continue;
+    // The ranges of every cell that holds a target, in the cell sweep's order.
+    range_offset_.assign(cells + 1, 0);
+    std::vector<std::uint8_t> range_count(cells, 0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t cell = 0; cell < cells; ++cell)
+      if (holds_target(grid, cell, targets)) {
         std::array<NeighbourRange<D>, CellGrid<D>::max_ranges> ranges;
-        const int n = grid.neighbour_ranges(cell, ranges);
-        std::array<std::uint32_t, CellGrid<D>::max_ranges> codes;
-        for (int r = 0; r < n; ++r) codes[r] = shift_code(ranges[r].shift) << index_bits;
+        range_count[cell] = static_cast<std::uint8_t>(grid.neighbour_ranges(cell, ranges));
+      }
+    for (std::size_t cell = 0; cell < cells; ++cell)
+      range_offset_[cell + 1] = range_offset_[cell] + range_count[cell];
+    ranges_.resize(range_offset_[cells]);
+    target_cell_.resize(targets);
+    std::vector<std::uint32_t> words(cells, 0);  // mask words per target of a cell
+    std::uint32_t max_entries = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_entries)
+    for (std::size_t cell = 0; cell < cells; ++cell) {
+      if (range_count[cell] == 0) continue;
+      std::array<NeighbourRange<D>, CellGrid<D>::max_ranges> ranges;
+      const int n = grid.neighbour_ranges(cell, ranges);
+      std::uint32_t candidates = 0;
+      for (int r = 0; r < n; ++r) {
+        ranges_[range_offset_[cell] + r] = {ranges[r].begin, ranges[r].end - ranges[r].begin,
+                                            shift_code(ranges[r].shift) << index_bits};
+        candidates += ranges[r].end - ranges[r].begin;
+      }
+      words[cell] = (candidates + 63) / 64;
+      max_entries = std::max(max_entries, candidates);
+      for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
+        if (order[k] < targets) target_cell_[order[k]] = static_cast<std::uint32_t>(cell);
+    }
+    max_entries_ = max_entries;
+    mask_offset_.resize(targets + 1);
+    mask_offset_[0] = 0;
+    for (std::size_t i = 0; i < targets; ++i)
+      mask_offset_[i + 1] = mask_offset_[i] + words[target_cell_[i]];
+    masks_.assign(mask_offset_[targets], 0);
 
-        for (std::uint32_t k = first; k < last; ++k) {
-          const std::uint32_t i = order[k];
-          if (i >= targets) continue;
-          std::uint32_t count = 0;
-          std::uint32_t* out = fill ? entries_.data() + offset_[i] : nullptr;
-          for (int r = 0; r < n; ++r) {
-            const Vec<D> xi = x[i] - ranges[r].shift;
-            for (std::uint32_t q = ranges[r].begin; q < ranges[r].end; ++q) {
-              const std::uint32_t j = order[q];
-              if (norm2(xi - x[j]) < radius2) {
-                if (fill) out[count] = j | codes[r];
-                ++count;
-              }
-            }
-          }
-          if (!fill) offset_[i + 1] = count;
+#pragma omp parallel for schedule(dynamic, 8)
+    for (std::size_t cell = 0; cell < cells; ++cell) {
+      if (range_count[cell] == 0) continue;
+      const Range* ranges = ranges_.data() + range_offset_[cell];
+      const int n = range_count[cell];
+      for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k) {
+        const std::uint32_t i = order[k];
+        if (i >= targets) continue;
+        std::uint64_t* mask = masks_.data() + mask_offset_[i];
+        std::uint32_t bit = 0;
+        for (int r = 0; r < n; ++r) {
+          const Vec<D> xi = x[i] - shifts_[ranges[r].code >> index_bits];
+          for (std::uint32_t q = ranges[r].begin; q < ranges[r].begin + ranges[r].length; ++q, ++bit)
+            if (norm2(xi - x[order[q]]) < radius2) mask[bit / 64] |= std::uint64_t(1) << (bit % 64);
         }
       }
     }
   }
 
-  std::size_t targets() const { return offset_.empty() ? 0 : offset_.size() - 1; }
-  std::uint32_t begin(std::size_t i) const { return offset_[i]; }
-  std::uint32_t end(std::size_t i) const { return offset_[i + 1]; }
-  const std::uint32_t* entries() const { return entries_.data(); }
-  std::size_t size() const { return entries_.size(); }
+  std::size_t targets() const { return target_cell_.size(); }
+  // An upper bound on the entries of one target.
+  std::uint32_t max_entries() const { return max_entries_; }
+
+  // The entries of target i, in the cell-sweep order, decoded into a buffer of the
+  // calling thread: valid until this thread's next call.
+  std::span<const std::uint32_t> neighbours(std::size_t i) const {
+    thread_local std::vector<std::uint32_t> buffer;
+    if (buffer.size() < max_entries_) buffer.resize(max_entries_);
+    return {buffer.data(), decode(i, buffer.data())};
+  }
+  std::uint32_t count(std::size_t i) const {
+    std::uint32_t n = 0;
+    for (std::uint32_t w = mask_offset_[i]; w < mask_offset_[i + 1]; ++w) n += std::popcount(masks_[w]);
+    return n;
+  }
+
   const Vec<D>* shifts() const { return shifts_.data(); }
   bool periodic() const { return periodic_; }
+  std::size_t bytes() const {
+    return order_.capacity() * 4 + range_offset_.capacity() * 4 + ranges_.capacity() * sizeof(Range) +
+           target_cell_.capacity() * 4 + mask_offset_.capacity() * 4 + masks_.capacity() * 8;
+  }
 
   static std::uint32_t index(std::uint32_t entry) { return entry & index_mask; }
   static std::uint32_t code(std::uint32_t entry) { return entry >> index_bits; }
 
  private:
+  struct Range {
+    std::uint32_t begin, length;  // into order_
+    std::uint32_t code;           // the shift code, already in the entry's high bits
+  };
+
+  static bool holds_target(const CellGrid<D>& grid, std::size_t cell, std::size_t targets) {
+    for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
+      if (grid.order()[k] < targets) return true;
+    return false;
+  }
+
+  // Bit b of the mask is candidate b of the cell's ranges, laid end to end.
+  std::size_t decode(std::size_t i, std::uint32_t* out) const {
+    const std::uint32_t cell = target_cell_[i];
+    const Range* range = ranges_.data() + range_offset_[cell];
+    std::uint32_t range_first_bit = 0, range_end_bit = range->length;
+    std::size_t n = 0;
+    const std::uint32_t first_word = mask_offset_[i], last_word = mask_offset_[i + 1];
+    for (std::uint32_t w = first_word; w < last_word; ++w) {
+      std::uint64_t bits = masks_[w];
+      while (bits) {
+        const std::uint32_t bit = (w - first_word) * 64 + static_cast<std::uint32_t>(std::countr_zero(bits));
+        bits &= bits - 1;
+        while (bit >= range_end_bit) {
+          range_first_bit = range_end_bit;
+          ++range;
+          range_end_bit += range->length;
+        }
+        out[n++] = order_[range->begin + (bit - range_first_bit)] | range->code;
+      }
+    }
+    return n;
+  }
+
   // Shift k_a L_a along each axis, k_a in {-1, 0, 1}: code = sum (k_a + 1) 3^a.
   void make_shift_table(const Box<D>& region) {
     periodic_ = false;
@@ -112,7 +192,13 @@ class NeighbourList {
 
   std::array<double, D> length_{};
   bool periodic_ = false;
-  std::vector<std::uint32_t> offset_, entries_;
+  std::uint32_t max_entries_ = 0;
+  std::vector<std::uint32_t> order_;         // the grid's order at the build
+  std::vector<std::uint32_t> range_offset_;  // per cell, into ranges_
+  std::vector<Range> ranges_;
+  std::vector<std::uint32_t> target_cell_;   // per target
+  std::vector<std::uint32_t> mask_offset_;   // per target, into masks_ (64-bit words)
+  std::vector<std::uint64_t> masks_;
   std::vector<Vec<D>> shifts_;
 };
 

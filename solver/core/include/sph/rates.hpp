@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "sph/memory_use.hpp"
 #include "sph/neighbour_list.hpp"
 #include "sph/particles.hpp"
 #include "sph/physics.hpp"
@@ -55,6 +56,8 @@ template <int D>
 class PairForces {
  public:
   virtual ~PairForces() = default;
+  // Bytes of the loops' own arrays (the gathered source records, the pre-passes' fields).
+  virtual std::size_t bytes() const = 0;
   // Overwrites the part of `out` that `part` names, for the fluid particles.
   virtual void evaluate(const NeighbourContext<D>& context, Rates<D>& out, RatePart part) = 0;
   // The number density sigma_i = sum_j W_ij (self included, every phase and mirror) of the

@@ -14,6 +14,7 @@
 // with each phase's sound speed at its largest current density; with surface
 // tension the force limit also holds dt <= f_cap sqrt(rho_min h^3 / (2 pi sigma)).
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -57,6 +58,8 @@ class Solver {
   std::uint64_t wall_reflections() const { return reflections_; }
   std::uint64_t pair_interactions() const { return pair_interactions_; }
   std::size_t peak_particle_count() const { return peak_particles_; }
+  // The allocated bytes of the solver's arrays, by owner.
+  std::vector<MemoryUse> memory_use() const;
 
   // Advances by min(stable dt, dt_max). Returns false (and sets instability())
   // when the monitor ends the run.
@@ -91,11 +94,6 @@ class Solver {
   std::unique_ptr<Integrator<D>> integrator_;
   bool rates_fresh_ = false;  // all of rates_ belong to the current state
 
-  std::vector<std::uint32_t> permutation_;
-  std::vector<Vec<D>> vec_scratch_;
-  std::vector<double> scalar_scratch_;
-  std::vector<PhaseId> phase_scratch_;
-  std::vector<std::uint32_t> id_scratch_;
   std::vector<double> reinit_density_;
 
   double time_ = 0.0;

@@ -45,6 +45,7 @@ class SurfaceTension {
                    Rates<D>& out) = 0;
   // The colour gradient n of every particle (fluid then mirror) of the last add(); csf only.
   virtual const std::vector<Vec<D>>& colour_gradient() const = 0;
+  virtual std::size_t bytes() const = 0;
 };
 
 // nullptr when sigma = 0: then the term costs nothing.

@@ -28,6 +28,7 @@ class Csf final : public SurfaceTension<D> {
     return run<false>(context, ghosts, out);
   }
   const std::vector<Vec<D>>& colour_gradient() const override { return gradient_; }
+  std::size_t bytes() const override { return bytes_of(gradient_, stress_); }
 
  private:
   using Tensor = std::array<std::array<double, D>, D>;
@@ -51,8 +52,7 @@ class Csf final : public SurfaceTension<D> {
     for (std::size_t i = 0; i < fluid; ++i) {
       const bool colour_i = p.phase[i] == 0;
       Vec<D> n{};
-      for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-        const std::uint32_t entry = list.entries()[e];
+      for (const std::uint32_t entry : list.neighbours(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if ((p.phase[j] == 0) == colour_i) continue;
         const Vec<D> d = separation(i, entry);
@@ -94,8 +94,7 @@ class Csf final : public SurfaceTension<D> {
     for (std::size_t i = 0; i < fluid; ++i) {
       const Tensor& Ti = stress_[i];
       Vec<D> sum{};
-      for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-        const std::uint32_t entry = list.entries()[e];
+      for (const std::uint32_t entry : list.neighbours(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         const Vec<D> d = separation(i, entry);
         const double r2 = norm2(d);

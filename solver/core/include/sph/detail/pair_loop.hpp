@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -134,8 +135,8 @@ void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourCo
 #pragma omp parallel for schedule(static, 256)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     double s = 0.0;
-    for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-      const Vec<D> d = separation<D, Periodic>(p, list, i, list.entries()[e]);
+    for (const std::uint32_t entry : list.neighbours(i)) {
+      const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
       s += state.kernel_.value(std::sqrt(norm2(d)));  // 0 beyond the support
     }
     sigma[i] = s;
@@ -161,8 +162,7 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
     const PhaseId phase = p.phase[i];
     const double rho_i = p.density[i];
     double a00 = 0.0, a01 = 0.0, a11 = 0.0, b0 = 0.0, b1 = 0.0;
-    for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-      const std::uint32_t entry = list.entries()[e];
+    for (const std::uint32_t entry : list.neighbours(i)) {
       const std::uint32_t j = NeighbourList<D>::index(entry);
       if (p.phase[j] != phase) continue;
       const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
@@ -247,7 +247,6 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
 
   const Source* src = source.data();
   const NeighbourList<D>& list = context.neighbours;
-  const std::uint32_t* entries = list.entries();
   // A local copy in plain doubles, gathered by the vectorised loop.
   double shifts[NeighbourList<D>::max_shifts][D];
   for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
@@ -288,7 +287,9 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     double dv0 = 0.0, dv1 = 0.0, dv2 = 0.0;  // viscous
     double xs0 = 0.0, xs1 = 0.0, xs2 = 0.0;  // XSPH
     std::uint64_t pairs_i = 0;
-    const std::uint32_t first = list.begin(i), last = list.end(i);
+    const std::span<const std::uint32_t> neighbours = list.neighbours(i);
+    const std::uint32_t* entries = neighbours.data();
+    const std::uint32_t first = 0, last = static_cast<std::uint32_t>(neighbours.size());
 
 #pragma omp simd reduction(+ : density_sum, diffusion_sum, pairs_i, ps0, ps1, ps2, dv0, dv1, dv2, xs0, xs1, xs2)
     for (std::uint32_t e = first; e < last; ++e) {
@@ -379,8 +380,7 @@ void light_phase_shift_pass(LoopState<D, Kernel, F>& state, const NeighbourConte
     const double f = factor[p.phase[i]];
     if (f == 0.0) continue;
     Vec<D> sum{};
-    for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
-      const std::uint32_t entry = list.entries()[e];
+    for (const std::uint32_t entry : list.neighbours(i)) {
       const std::uint32_t j = NeighbourList<D>::index(entry);
       const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
       sum += (state.kernel_.gradient_factor(std::sqrt(norm2(d))) * p.mass[j] / p.density[j]) * d;
@@ -399,6 +399,10 @@ class PairLoop final : public PairForces<D> {
 
  public:
   explicit PairLoop(const PhysicsConfig<D>& config) : state_(config) {}
+
+  std::size_t bytes() const override {
+    return bytes_of(state_.density_gradient_, state_.sources_, state_.sources_with_gradient_);
+  }
 
   void evaluate(const NeighbourContext<D>& context, Rates<D>& out, RatePart part) override {
     if (context.neighbours.periodic()) return dispatch<true>(context, out, part);

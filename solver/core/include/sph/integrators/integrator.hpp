@@ -42,6 +42,8 @@ class Integrator {
   virtual bool needs_rates_at_start() const = 0;
   // Advances by dt. Afterwards `rates` may belong to another state (see needs_rates_at_start).
   virtual void step(Stepping<D>& s, double dt) = 0;
+  // Bytes of the scheme's own state (the copies of the state at the step's start).
+  virtual std::size_t bytes() const = 0;
 };
 
 struct IntegratorInfo {

@@ -1,6 +1,7 @@
 # sph_run: runs a scene and writes its result folder.
 add_library(sph_run
   src/run.cpp
+  src/diagnostics.cpp
   src/output.cpp
 )
 target_include_directories(sph_run PUBLIC include)

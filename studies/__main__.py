@@ -4,6 +4,7 @@
     /usr/bin/python3 -m studies work-precision  [--spec NAME] [--out DIR] [--jobs N] [--set k=v ...]
     /usr/bin/python3 -m studies stability       [--spec NAME] [--sweep NAME] [--out DIR] ...
     /usr/bin/python3 -m studies report          [--results DIR] [--out docs/verification/report.md]
+    /usr/bin/python3 -m studies ablation        [--spec NAME] [--out DIR] [--jobs N] [--set k=v ...]
 
 Each command takes --help. Studies are declared by specs under studies/specs/;
 see docs/studies.md.
@@ -23,6 +24,7 @@ COMMANDS = {
     "hydrostatic": ("studies.hydrostatic", "hydrostatic balance table across density ratios"),
     "surface-tension": ("studies.surface_tension", "numerical surface tension per formulation; physical models"),
     "viscosity": ("studies.viscosity", "Hysing et al. 2009 benchmark; Reynolds sweep of the rising bubble"),
+    "ablation": ("studies.ablation", "formulation x stabiliser set x density ratio: which claim needs which"),
 }
 
 

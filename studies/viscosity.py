@@ -179,6 +179,10 @@ def reynolds(args) -> int:
     out = Path(args.out)
     extra = parse_sets(args.set)
     t_end = 6.325
+    # The Reynolds sweep was made, and is documented (viscosity.md), with the stabilised
+    # configuration (artificial viscosity 0.02 and MLS re-initialisation on top of XSPH);
+    # --set configuration=paper runs it in the paper's.
+    user_extra, extra = extra, {"configuration": "stabilised", **extra}
     cases = [Case("rising_bubble", {"formulation": f, "reynolds": re, "density_ratio": args.ratio,
                                     "resolution": args.resolution, "t_end": t_end,
                                     "output.frame_interval": t_end / 2, **extra},
@@ -186,7 +190,7 @@ def reynolds(args) -> int:
              for re in args.reynolds for f in FORMULATIONS]
     results = run_cases(cases, out / "runs_reynolds", jobs=args.jobs, runs_dir=out / "runs")
     rows = [reynolds_row(r) for r in results]
-    stem = f"reynolds_ratio{args.ratio:g}" + "".join(f"_{k.split('.')[-1]}{v}" for k, v in extra.items())
+    stem = f"reynolds_ratio{args.ratio:g}" + "".join(f"_{k.split('.')[-1]}{v}" for k, v in user_extra.items())
     write_tables(rows, REYNOLDS_COLUMNS, out, stem)
     print(plain(rows, REYNOLDS_COLUMNS[:7]), end="")
     run = {(r.case.label["formulation"], r.case.label["reynolds"]): r for r in results}

@@ -12,6 +12,9 @@ add_executable(unit_tests
   unit/test_phase_contour.cpp
   unit/test_surface_tension.cpp
   unit/test_registry.cpp
+  unit/test_reinitialisation.cpp
+  unit/test_energy.cpp
+  unit/test_interface_acceleration.cpp
 )
 
 

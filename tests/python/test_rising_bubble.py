@@ -1,24 +1,48 @@
-"""The seed paper's claims on its rising bubble, at a coarse resolution (R/dx = 8).
+"""The seed paper's three claims on its rising bubble, in the paper's own configuration
+(scene default `configuration = paper`: inviscid, XSPH, no artificial viscosity, no
+density re-initialisation), at a coarse resolution (R/dx = 8).
 
-What the paper claims, and what these tests assert (docs/verification/rising_bubble.md
-has the runs behind each number):
-1. ratio 0.5: both formulations complete. The paper finds Monaghan's interface
-   noisier; here it is the other way round at the particle scale (Monaghan's
-   interface is smoother, held by a layer of void between the phases: its
-   numerical surface tension), so the test asserts that, with a margin.
-2. ratio 0.1: the paper's Monaghan run blows up by t* = 0.127. Here Monaghan's
-   formulation still completes at 0.1; it fails within the first steps from 0.05
-   down, while Colagrossi-Landrini completes.
-3. ratio 0.001: Colagrossi-Landrini completes to t* = 6.325, the bubble rises and
-   pushes the interface on the axis up (the central hump).
+What each claim says, what is asserted and why (docs/verification/rising_bubble.md has
+the runs behind the numbers in the comments):
+
+1. ratio 0.5: both formulations run; Monaghan's interface "shows large oscillations"
+   and the evolution is "affected by an unphysical numerical surface tension".
+   Asserted: both complete; the numerical surface tension is there, at the two scales
+   it acts on: a void layer between the phases (the median distance to the nearest
+   particle of the other phase is larger for Monaghan: eq. 8's repulsive interface
+   term, docs/theory.md) and a shorter interface (a surface tension does work
+   against the stretching of the interface, so the interface grows less); the "large
+   oscillations" are not reproduced: at scales between the kernel support and the
+   bubble radius (studies/interface_scale.py) Monaghan's interface oscillates less
+   than Colagrossi-Landrini's. These are comparisons of the two formulations on
+   the same case; they need no tolerance.
+2. ratio 0.1: Monaghan's run "becomes unstable soon"; the new formulation runs on.
+   Asserted: Monaghan's run is stopped by the stability monitor (a bound of the
+   flow, per phase: Mach 1 or a 20% density deviation of the particle's own phase)
+   while Colagrossi-Landrini completes; with the density bound lifted Monaghan's run
+   still blows up (a light particle beyond Mach 1 of its own phase), so the verdict
+   is the flow's, not the bound's. With the stabilisers that the paper does not use
+   (configuration = stabilised) Monaghan's run gets past t* = 1: they change the
+   verdict (docs/verification/ablation.md).
+3. ratio 0.001: the new formulation "can be arbitrarily prolonged in time": it
+   completes to t* = 6.325 (Fig. 4's last time), the bubble rises (its centroid by
+   more than one radius: it starts 3R below the interface and buoyancy is the only
+   force) and pushes the interface on the axis up (by more than two spacings, the
+   resolution of that measurement).
 """
+
+import math
 
 import pytest
 
+from studies.interface_scale import frame_oscillation, contour_lines, colour_field
+from studies.frames import nearest_frame
 from studies.runner import Case, run_cases
 
 RESOLUTION = 8
 DX = 1.0 / RESOLUTION
+BOX = (0.0, 3.0, 0.0, 10.0)  # the half tank, in R
+FIG2_TIME = 4.427
 
 
 def case(formulation, ratio, **extra):
@@ -28,12 +52,13 @@ def case(formulation, ratio, **extra):
 
 
 CASES = {
-    ("monaghan", 0.5): case("monaghan", 0.5),
-    ("colagrossi_landrini", 0.5): case("colagrossi_landrini", 0.5),
-    ("monaghan", 0.1): case("monaghan", 0.1),
-    ("colagrossi_landrini", 0.1): case("colagrossi_landrini", 0.1),
-    ("monaghan", 0.05): case("monaghan", 0.05, t_end=0.5),
-    ("colagrossi_landrini", 0.05): case("colagrossi_landrini", 0.05, t_end=0.5),
+    ("monaghan", 0.5): case("monaghan", 0.5, **{"output.frame_interval": 0.6325}),
+    ("colagrossi_landrini", 0.5): case("colagrossi_landrini", 0.5, **{"output.frame_interval": 0.6325}),
+    ("monaghan", 0.1): case("monaghan", 0.1, t_end=1.0),
+    ("monaghan", 0.1, "no density bound"): case("monaghan", 0.1, t_end=1.0,
+                                                **{"monitor.max_density_deviation": "inf"}),
+    ("monaghan", 0.1, "stabilised"): case("monaghan", 0.1, t_end=1.0, configuration="stabilised"),
+    ("colagrossi_landrini", 0.1): case("colagrossi_landrini", 0.1, t_end=1.0),
     ("colagrossi_landrini", 0.001): case("colagrossi_landrini", 0.001),
 }
 
@@ -46,30 +71,51 @@ def runs(tmp_path_factory):
     return dict(zip(keys, results))
 
 
+def interface_length(frame) -> float:
+    import numpy as np
+
+    light = np.asarray(frame["phase"]) > 0.5
+    gx, gy, colour = colour_field(np.asarray(frame["x"]), np.asarray(frame["y"]),
+                                  np.full(len(light), DX * DX), light, DX, 2.0 * DX, BOX)
+    return sum(float(np.hypot(*np.diff(line, axis=0).T).sum()) for line in contour_lines(gx, gy, colour))
+
+
+def test_the_default_is_the_papers_configuration(runs):
+    scene = (runs[("colagrossi_landrini", 0.001)].directory / "scene.toml").read_text()
+    assert "configuration = 'paper'" in scene
+    assert "artificial_viscosity_alpha = 0.0" in scene
+    assert "density_reinit_interval = 0" in scene
+
+
 def test_ratio_0_5_both_complete_and_monaghan_shows_numerical_surface_tension(runs):
     m, cl = runs[("monaghan", 0.5)], runs[("colagrossi_landrini", 0.5)]
     assert m.summary["status"] == "completed", m.summary["reason"]
     assert cl.summary["status"] == "completed", cl.summary["reason"]
-    # Roughness (RMS scatter of interface particles about the local interface line,
-    # in dx) over the run: Colagrossi-Landrini 0.36-0.42, Monaghan 0.16-0.23 across
-    # XSPH on/off, re-initialisation on/off/Shepard, alpha 0.02/0.1 and background
-    # pressure 0/1 (R/dx = 12); a factor 1.3 is well inside that separation.
-    assert cl.metrics["roughness_mean"] > 1.3 * m.metrics["roughness_mean"]
-    # The void layer between the phases: Monaghan's nearest other-phase particle is
-    # farther than Colagrossi-Landrini's (median distance; exactly 1 dx for both on
-    # the initial lattice; measured 1.20 against 1.08 here, 1.25 against 1.10 at
-    # R/dx = 16): at least 0.05 dx more.
-    assert m.metrics["interface_gap_mean"] > cl.metrics["interface_gap_mean"] + 0.05
+    # The void layer (exactly 1 dx for both on the initial lattice).
+    assert m.metrics["interface_gap_mean"] > cl.metrics["interface_gap_mean"]
+    # At the paper's Fig. 2 time: the interface has grown less for Monaghan (both start
+    # from the same lattice, so the same initial length).
+    (t0m, f0m), (t0c, f0c) = nearest_frame(m.directory, 0.0), nearest_frame(cl.directory, 0.0)
+    (tm, fm), (tc, fc) = nearest_frame(m.directory, FIG2_TIME), nearest_frame(cl.directory, FIG2_TIME)
+    assert abs(tm - FIG2_TIME) < 0.01 and abs(tc - FIG2_TIME) < 0.01
+    assert interface_length(f0m) == pytest.approx(interface_length(f0c))
+    assert interface_length(fm) - interface_length(f0m) < interface_length(fc) - interface_length(f0c)
+    # "Large oscillations": not reproduced at the scales above the kernel support.
+    a_m, a_cl = (frame_oscillation(f, DX, BOX, 1.0) for f in (fm, fc))
+    assert math.isfinite(a_m) and math.isfinite(a_cl)
+    assert a_m < a_cl
 
 
-def test_ratio_0_1_both_complete_and_monaghan_fails_from_0_05(runs):
-    for formulation in ("monaghan", "colagrossi_landrini"):
-        r = runs[(formulation, 0.1)]
-        assert r.summary["status"] == "completed", (formulation, r.summary["reason"])
-    m, cl = runs[("monaghan", 0.05)], runs[("colagrossi_landrini", 0.05)]
+def test_ratio_0_1_monaghan_fails_and_colagrossi_landrini_runs_on(runs):
+    m = runs[("monaghan", 0.1)]
     assert m.summary["status"] == "unstable"
-    assert m.summary["t_end_reached"] < 0.127  # the paper's time of Fig. 3
+    unbounded = runs[("monaghan", 0.1, "no density bound")]
+    assert unbounded.summary["status"] == "unstable"
+    assert "Mach" in unbounded.summary["reason"] or "non-finite" in unbounded.summary["reason"]
+    cl = runs[("colagrossi_landrini", 0.1)]
     assert cl.summary["status"] == "completed", cl.summary["reason"]
+    stabilised = runs[("monaghan", 0.1, "stabilised")]
+    assert stabilised.summary["status"] == "completed", stabilised.summary["reason"]
 
 
 def test_ratio_0_001_colagrossi_landrini_completes_and_the_bubble_rises(runs):
@@ -77,9 +123,6 @@ def test_ratio_0_001_colagrossi_landrini_completes_and_the_bubble_rises(runs):
     assert r.summary["status"] == "completed", r.summary["reason"]
     assert r.summary["t_end_reached"] == pytest.approx(6.325)
     m = r.metrics
-    # The centroid of the bubble fluid climbs by more than one radius (it starts 3R
-    # below the interface), and the interface on the axis rises above its initial
-    # height by more than two particle spacings (the resolution of the measurement).
     assert m["centroid_rise"] > 1.0
     assert m["interface_on_axis_max"] > m["interface_initial"] + 2 * DX
     d = r.diagnostics()

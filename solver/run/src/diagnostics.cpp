@@ -5,12 +5,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sph/energy.hpp"
+
 namespace sph {
 
 void Diagnostics::header(const std::vector<Phase>& phases, const std::vector<std::string>& probes) {
   columns = {"step", "t", "t_star", "dt", "kinetic_energy"};
   for (const auto& ph : phases) columns.push_back("kinetic_energy_" + ph.name);
+  columns.push_back("potential_energy");
+  columns.push_back("elastic_energy");
+  for (const auto& ph : phases) columns.push_back("elastic_energy_" + ph.name);
+  columns.push_back("total_energy");
   columns.push_back("max_speed");
+  for (const auto& ph : phases) columns.push_back("max_mach_" + ph.name);
   columns.push_back("max_density_deviation");
   for (const auto& ph : phases) columns.push_back("max_density_deviation_" + ph.name);
   for (const auto& p : probes) columns.push_back(p);
@@ -21,24 +28,28 @@ void Diagnostics::header(const std::vector<Phase>& phases, const std::vector<std
 void Diagnostics::row(const Solver<2>& s, double time_unit, const std::vector<double>& probe_values) {
   const auto& p = s.particles();
   const auto& phases = s.physics().phases;
-  std::vector<double> kinetic(phases.size(), 0.0), deviation(phases.size(), 0.0);
+  std::vector<double> deviation(phases.size(), 0.0), mach(phases.size(), 0.0);
   double max_speed2 = 0.0;
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
+    const Eos& eos = phases[p.phase[i]].eos;
     const double u2 = norm2(p.velocity[i]);
-    kinetic[p.phase[i]] += 0.5 * p.mass[i] * u2;
     max_speed2 = std::max(max_speed2, u2);
-    const double dev = std::abs(p.density[i] / phases[p.phase[i]].eos.rho0() - 1.0);
+    mach[p.phase[i]] = std::max(mach[p.phase[i]], std::sqrt(u2) / eos.sound_speed0());
+    const double dev = std::abs(p.density[i] / eos.rho0() - 1.0);
     deviation[p.phase[i]] = std::max(deviation[p.phase[i]], dev);
   }
-  double total = 0.0, max_dev = 0.0;
-  for (std::size_t k = 0; k < phases.size(); ++k) {
-    total += kinetic[k];
-    max_dev = std::max(max_dev, deviation[k]);
-  }
+  const EnergyBudget energy = energy_budget(p, s.physics());
+  double max_dev = 0.0;
+  for (double d : deviation) max_dev = std::max(max_dev, d);
   std::string line = fmt::format("{},{:.10g},{:.10g},{:.6g},{:.10g}", s.step_count(), s.time(),
-                                 s.time() / time_unit, s.last_time_step(), total);
-  for (double k : kinetic) line += fmt::format(",{:.10g}", k);
-  line += fmt::format(",{:.10g},{:.10g}", std::sqrt(max_speed2), max_dev);
+                                 s.time() / time_unit, s.last_time_step(), energy.kinetic_total());
+  for (double k : energy.kinetic) line += fmt::format(",{:.10g}", k);
+  line += fmt::format(",{:.12g},{:.12g}", energy.potential, energy.elastic_total());
+  for (double e : energy.elastic) line += fmt::format(",{:.12g}", e);
+  line += fmt::format(",{:.12g}", energy.total());
+  line += fmt::format(",{:.10g}", std::sqrt(max_speed2));
+  for (double m : mach) line += fmt::format(",{:.6g}", m);
+  line += fmt::format(",{:.10g}", max_dev);
   for (double d : deviation) line += fmt::format(",{:.10g}", d);
   for (double v : probe_values) line += fmt::format(",{:.10g}", v);
   csv += line + "\n";

@@ -1,7 +1,13 @@
 #pragma once
 // The rows of diagnostics.csv: one per output step, the same columns for every
-// scene (time, kinetic energy per phase, max speed, density deviation per
-// phase) followed by the scene's probes.
+// scene, followed by the scene's probes:
+//   step, t, t_star, dt;
+//   kinetic_energy (total, then per phase), potential_energy (-sum m g.x, origin
+//   x = 0), elastic_energy (sum m e(rho), e the EOS's compression energy per unit
+//   mass, zero at rho0; total, then per phase), total_energy (their sum: constant
+//   for an inviscid run without XSPH or re-initialisation, up to the time error);
+//   max_speed, max_mach_<phase> (|u|/c0 of the phase);
+//   max_density_deviation (total, then per phase, |rho/rho0 - 1| of the phase).
 
 #include <string>
 #include <vector>

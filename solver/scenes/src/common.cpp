@@ -19,7 +19,43 @@ std::string formulation_help() {
 
 }  // namespace
 
+namespace {
+
+// The rule text of a key that a configuration covers: "paper: 0; stabilised: 0.02".
+template <class Get>
+std::string configuration_rule(const std::vector<StabiliserConfiguration>& configurations, Get get) {
+  std::string rule = "by configuration:";
+  for (const auto& c : configurations) rule += fmt::format(" {} {};", c.name, format_value(get(c)));
+  rule.pop_back();
+  return rule;
+}
+
+template <class Get>
+void derive_from_configuration(ParamSpec& spec, const std::vector<StabiliserConfiguration>& configurations,
+                               Get get) {
+  if (configurations.empty()) return;
+  spec.derived(configuration_rule(configurations, get), [configurations, get](const ParameterSet& p) {
+    for (const auto& c : configurations)
+      if (c.name == p.string("configuration")) return get(c);
+    return get(configurations.front());
+  });
+}
+
+}  // namespace
+
 void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
+  const std::vector<StabiliserConfiguration>& configs = d.configurations;
+  if (!configs.empty()) {
+    std::vector<std::string> names;
+    std::string help = "sets the defaults of the stabiliser keys (artificial_viscosity_alpha, xsph_epsilon, "
+                       "density_reinit_interval, density_reinit_method); explicit keys override:";
+    for (const auto& c : configs) {
+      names.push_back(c.name);
+      help += fmt::format(" {}: {};", c.name, c.description);
+    }
+    help.pop_back();
+    s.choice("configuration", configs.front().name, names, help);
+  }
   s.choice("formulation", "colagrossi_landrini", formulation_names(), formulation_help());
   std::vector<std::string> kernel_names;
   std::string kernel_help = "smoothing kernel:";
@@ -41,21 +77,29 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
   s.real("cfl", d.cfl, "-", "acoustic Courant number: dt <= cfl h / max(c + |u|)")
       .above(0.0)
       .at_most(2.0);
-  s.real("artificial_viscosity_alpha", d.artificial_viscosity_alpha, "-",
-         "Monaghan artificial viscosity, linear term alpha (0 = off)")
-      .at_least(0.0);
+  derive_from_configuration(
+      s.real("artificial_viscosity_alpha", d.artificial_viscosity_alpha, "-",
+             "Monaghan artificial viscosity, linear term alpha (0 = off)")
+          .at_least(0.0),
+      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.artificial_viscosity_alpha}; });
   s.real("artificial_viscosity_beta", 0.0, "-",
          "Monaghan artificial viscosity, quadratic term beta")
       .at_least(0.0);
-  s.real("xsph_epsilon", d.xsph_epsilon, "-",
-         "XSPH correction epsilon as in the seed paper (eps/2 sum m_j/rhobar (u_j-u_i) W); 0 = off")
-      .at_least(0.0)
-      .at_most(2.0);
-  s.integer("density_reinit_interval", d.density_reinit_interval, "steps",
-            "re-initialise the density every N steps (0 = never), within each phase")
-      .at_least(0);
-  s.choice("density_reinit_method", "mls", {"mls", "shepard"},
-           "density re-initialisation: first-order MLS or Shepard filter");
+  derive_from_configuration(
+      s.real("xsph_epsilon", d.xsph_epsilon, "-",
+             "XSPH correction epsilon as in the seed paper (eps/2 sum m_j/rhobar (u_j-u_i) W); 0 = off")
+          .at_least(0.0)
+          .at_most(2.0),
+      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.xsph_epsilon}; });
+  derive_from_configuration(
+      s.integer("density_reinit_interval", d.density_reinit_interval, "steps",
+                "re-initialise the density every N steps (0 = never), within each phase")
+          .at_least(0),
+      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_interval}; });
+  derive_from_configuration(
+      s.choice("density_reinit_method", "mls", {"mls", "shepard"},
+               "density re-initialisation: first-order MLS or Shepard filter"),
+      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_method}; });
   s.real("t_end", d.t_end, "t_star", "end time").above(0.0);
   s.real("output.diagnostics_interval", d.diagnostics_interval, "t_star",
          "time between rows of diagnostics.csv")
@@ -72,11 +116,21 @@ ParamSpec& declare_density_ratio(ParameterSchema& s, double default_density_rati
 }
 
 void declare_monitor(ParameterSchema& s) {
-  s.real("monitor.max_speed", 0.0, "velocity", "stability bound on any particle's speed")
+  s.real("monitor.max_mach", 1.0, "-",
+         "stability bound on a particle's Mach number |u|/c0, c0 the reference sound speed of its own "
+         "phase: at Mach 1 a phase is no longer weakly compressible (its density varies by O(Ma^2) = "
+         "O(1), not the ~1% the sound speeds are chosen for); judged per phase because the phases' "
+         "sound speeds differ (c_light = 14 c_heavy at density ratio 0.001 with equal B)")
       .above(0.0)
-      .infinity_allowed()
-      .derived("sound_speed_heavy", [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
-  s.real("monitor.max_density_deviation", 0.2, "-", "stability bound on |rho/rho0 - 1|")
+      .infinity_allowed();
+  s.real("monitor.max_speed", INFINITY, "velocity",
+         "an absolute cap on any particle's speed on top of the Mach bound (inf = none)")
+      .above(0.0)
+      .infinity_allowed();
+  s.real("monitor.max_density_deviation", 0.2, "-",
+         "stability bound on |rho/rho0 - 1|, rho0 the rest density of the particle's own phase: 20 "
+         "times the ~1% variation the sound speeds are chosen for, so the phase has left the weakly "
+         "compressible regime its EOS (eq. 2) models")
       .above(0.0)
       .infinity_allowed();
   s.real("monitor.max_wall_penetration", 0.5, "dx",
@@ -98,7 +152,7 @@ void declare_eos_after_ratio(ParameterSchema& s, std::string heavy_speed_rule,
                [f = std::move(heavy_speed)](const ParameterSet& p) { return f(p); });
   s.real("sound_speed_light", 0.0, "velocity", "reference sound speed of the light phase")
       .above(0.0)
-      .derived("B equal in both phases: c_heavy sqrt(gamma_light / (gamma_heavy density_ratio))",
+      .derived("B equal in both phases (our choice; the seed paper does not state one): c_heavy sqrt(gamma_light / (gamma_heavy density_ratio))",
                [](const ParameterSet& p) {
                  return p.real("sound_speed_heavy") *
                         std::sqrt(p.real("gamma_light") /
@@ -165,6 +219,7 @@ CommonParameters CommonParameters::read(const ParameterSet& p) {
                                                                               : SurfaceTensionModel::Csf;
   }
   c.monitor.max_speed = p.real("monitor.max_speed");
+  c.monitor.max_mach = p.real("monitor.max_mach");
   c.monitor.max_density_deviation = p.real("monitor.max_density_deviation");
   c.monitor.max_wall_penetration = p.real("monitor.max_wall_penetration");
   return c;

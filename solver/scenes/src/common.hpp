@@ -16,6 +16,19 @@ namespace sph::scenes {
 
 using Rule = std::function<double(const ParameterSet&)>;
 
+// A named set of defaults for the stabilisers a scene may use: the keys it covers
+// are artificial_viscosity_alpha, xsph_epsilon, density_reinit_interval and
+// density_reinit_method. A scene with configurations has a key `configuration`
+// (the first one is its default) from which these keys take their defaults;
+// an explicit key still overrides.
+struct StabiliserConfiguration {
+  std::string name, description;
+  double artificial_viscosity_alpha = 0.0;
+  double xsph_epsilon = 0.0;
+  std::int64_t density_reinit_interval = 0;
+  std::string density_reinit_method = "mls";
+};
+
 // A scene's defaults for the numerics (declared first, before its own keys).
 struct NumericsDefaults {
   double t_end = 1.0;                  // t_star
@@ -26,9 +39,12 @@ struct NumericsDefaults {
   double artificial_viscosity_alpha = 0.02;
   double xsph_epsilon = 0.0;
   std::int64_t density_reinit_interval = 0;
+  // Non-empty: `configuration` is declared and sets the stabilisers' defaults
+  // (the three values above are then unused).
+  std::vector<StabiliserConfiguration> configurations{};
 };
 
-// formulation, kernel, h_over_dx, integrator, cfl, artificial viscosity, XSPH,
+// configuration (if any), formulation, kernel, h_over_dx, integrator, cfl, artificial viscosity, XSPH,
 // density re-initialisation, t_end, output.*.
 void declare_numerics(ParameterSchema& schema, const NumericsDefaults& defaults);
 

@@ -21,8 +21,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "sph/measures/colour_field.hpp"
+#include <optional>
+
 #include "common.hpp"
+#include "sph/energy.hpp"
+#include "sph/measures/colour_field.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
 
@@ -34,11 +37,11 @@ constexpr double width = 1.0, height = 2.0, g = 1.0, rho_heavy = 1.8;
 
 class RayleighTaylorProbes final : public SceneProbes {
  public:
-  RayleighTaylorProbes(ColourField colour, double potential0)
-      : colour_(std::move(colour)), potential0_(potential0) {}
+  explicit RayleighTaylorProbes(ColourField colour) : colour_(std::move(colour)) {}
 
   std::vector<std::string> names() const override {
-    return {"y_bubble", "x_bubble", "y_spike", "x_spike", "potential_energy", "mixed_fraction"};
+    // The energies are diagnostics.csv's own columns (kinetic, potential, elastic, total).
+    return {"y_bubble", "x_bubble", "y_spike", "x_spike", "mixed_fraction"};
   }
 
   void sample(const Solver<2>& s, double t_star, std::vector<double>& v) override {
@@ -46,8 +49,8 @@ class RayleighTaylorProbes final : public SceneProbes {
     const Tips tip = tips(p);
     const double bubble = tip.bubble, spike = tip.spike;
     colour_.bind(p);
-    const double potential = potential_energy(p) - potential0_;
-    v = {bubble, tip.x_bubble, spike, tip.x_spike, potential, colour_.mixed_fraction()};
+    if (!initial_) initial_ = energy_budget(p, s.physics());
+    v = {bubble, tip.x_bubble, spike, tip.x_spike, colour_.mixed_fraction()};
     // Finger positions at whole t_star, interpolated between rows.
     const double whole = std::floor(t_star + 1e-9);
     if (last_t_ < 0.0)
@@ -67,18 +70,25 @@ class RayleighTaylorProbes final : public SceneProbes {
     const auto& p = s.particles();
     const Tips tip = tips(p);
     colour_.bind(p);
-    const double kinetic = kinetic_energy(p), potential = potential_energy(p) - potential0_;
+    const EnergyBudget now = energy_budget(p, s.physics());
+    const EnergyBudget& start = initial_ ? *initial_ : now;
+    const double kinetic = now.kinetic_total() - start.kinetic_total();
+    const double potential = now.potential - start.potential;
+    const double elastic = now.elastic_total() - start.elastic_total();
     nlohmann::json m = {
         {"y_bubble", tip.bubble},
         {"x_bubble", tip.x_bubble},
         {"y_spike", tip.spike},
         {"x_spike", tip.x_spike},
         {"kinetic_energy", kinetic},
-        {"potential_energy", potential},
-        {"max_kinetic_energy", std::max(max_kinetic_, kinetic)},
-        // Kinetic + potential change: the energy dissipated (physical and artificial viscosity)
-        // is minus this.
-        {"energy_change", kinetic + potential},
+        {"potential_energy", potential},  // change since t = 0
+        {"elastic_energy_change", elastic},
+        {"max_kinetic_energy", std::max(max_kinetic_, now.kinetic_total())},
+        // Kinetic + potential + elastic change: the energy dissipated (physical and artificial
+        // viscosity, XSPH, the time error) is minus this. The elastic (compression) energy
+        // stores part of the released potential energy; leaving it out would count it as dissipated.
+        {"energy_change", kinetic + potential + elastic},
+        {"energy_change_relative", (kinetic + potential + elastic) / std::abs(potential)},
         {"mixed_fraction", colour_.mixed_fraction()},
     };
     for (const auto& [t, b, sp] : at_whole_) {
@@ -108,11 +118,6 @@ class RayleighTaylorProbes final : public SceneProbes {
     }
     return t;
   }
-  static double potential_energy(const Particles<2>& p) {
-    double e = 0.0;
-    for (std::size_t i = 0; i < p.fluid_count; ++i) e += p.mass[i] * g * p.position[i][1];
-    return e;
-  }
   static double kinetic_energy(const Particles<2>& p) {
     double e = 0.0;
     for (std::size_t i = 0; i < p.fluid_count; ++i) e += 0.5 * p.mass[i] * norm2(p.velocity[i]);
@@ -123,7 +128,7 @@ class RayleighTaylorProbes final : public SceneProbes {
     double t, bubble, spike;
   };
   ColourField colour_;
-  double potential0_;
+  std::optional<EnergyBudget> initial_;  // at the first sample (t = 0)
   double last_t_ = -1.0, last_bubble_ = 0.0, last_spike_ = 0.0, max_kinetic_ = 0.0;
   std::vector<TipsAt> at_whole_;
 };
@@ -189,13 +194,11 @@ class RayleighTaylor final : public Scene {
     const Eos& light_eos = c.physics.phases[light].eos;
     const HydrostaticColumn column({{1.0, height, heavy_eos}, {0.0, 1.0, light_eos}}, g,
                                    common.background_pressure);
-    double potential0 = 0.0;
     fill_lattice(0.0, width, 0.0, height, dx, [&](double x, double y) {
       const double interface = 1.0 - a * std::sin(2.0 * std::numbers::pi * x / lambda);
       const PhaseId ph = y > interface ? heavy : light;
       const double rho = (ph == heavy ? heavy_eos : light_eos).density(column.pressure(y));
       c.particles.add(Vec2{{x, y}}, Vec2{}, rho, rho * dx * dx, ph);
-      potential0 += rho * dx * dx * g * y;
     });
 
     built.time_unit = std::sqrt(width / g);
@@ -204,8 +207,7 @@ class RayleighTaylor final : public Scene {
     domain.lo = Vec2{{0.0, 0.0}};
     domain.hi = Vec2{{width, height}};
     built.probes = std::make_unique<RayleighTaylorProbes>(
-        ColourField(c.physics.kernel, c.physics.h, domain, sides == SideKind::Periodic),
-        potential0);
+        ColourField(c.physics.kernel, c.physics.h, domain, sides == SideKind::Periodic));
     return built;
   }
 };

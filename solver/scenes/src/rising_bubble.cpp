@@ -146,12 +146,28 @@ class RisingBubble final : public Scene {
 
   ParameterSchema schema() const override {
     ParameterSchema s;
-    declare_numerics(s, {.t_end = 6.325,
-                         .diagnostics_interval = 0.02,
-                         .frame_interval = 0.6325,  // the paper's Fig. 4 times are its multiples
-                         .artificial_viscosity_alpha = 0.02,
-                         .xsph_epsilon = 0.5,
-                         .density_reinit_interval = 20});
+    // The paper states an inviscid flow, its eqs. 6, 8 or 10, 11 and XSPH (within a
+    // phase for its own formulation); nothing else. Its XSPH epsilon is not stated:
+    // 0.5 here (= 0.25 in Monaghan's 1989 notation, which has no factor 1/2).
+    declare_numerics(
+        s, {.t_end = 6.325,
+            .diagnostics_interval = 0.02,
+            .frame_interval = 0.6325,  // the paper's Fig. 4 times are its multiples
+            .configurations = {
+                {.name = "paper",
+                 .description = "what the seed paper states: inviscid, XSPH (eps = 0.5, ours), no "
+                                "artificial viscosity, no density re-initialisation",
+                 .artificial_viscosity_alpha = 0.0,
+                 .xsph_epsilon = 0.5,
+                 .density_reinit_interval = 0},
+                {.name = "stabilised",
+                 .description = "the paper's XSPH plus artificial viscosity alpha = 0.02 and MLS density "
+                                "re-initialisation every 20 steps within each phase (neither in the paper)",
+                 .artificial_viscosity_alpha = 0.02,
+                 .xsph_epsilon = 0.5,
+                 .density_reinit_interval = 20,
+                 .density_reinit_method = "mls"},
+            }});
     s.integer("resolution", 20, "-", "particles per bubble radius (R/dx)").at_least(3);
     s.real("bubble_radius", 1.0, "length", "R, the length unit").above(0.0);
     s.real("tank_width", 6.0, "R", "tank width (full tank)").above(0.0);
@@ -159,6 +175,12 @@ class RisingBubble final : public Scene {
     s.real("bubble_height", 2.0, "R", "height of the bubble centre above the bottom").above(0.0);
     s.real("interface_height", 5.0, "R", "height of the X/Y interface").above(0.0);
     s.boolean("symmetry", true, "compute x >= 0 only, the axis a free-slip symmetry plane (as the paper)");
+    s.choice("bubble_initial_pressure", "column", {"column", "own_hydrostatic"},
+             "the bubble's initial pressure (the paper does not state it): column = the undisturbed "
+             "layered column's at the particle's height (the light fluid starts with an acceleration "
+             "(1/density_ratio - 1) g); own_hydrostatic = the light fluid's own hydrostatic pressure "
+             "about the bubble centre, equal to the column's there (the bubble starts at rest in "
+             "balance, the pressure jumps by (rho_X - rho_Y) g (y - y_centre) across its interface)");
     s.real("g", 1.0, "acceleration", "gravity").above(0.0);
     s.real("reynolds", INFINITY, "-", "Re = sqrt(g (2R)^3) / nu_heavy; inf = inviscid (no laminar viscosity)")
         .above(0.0)
@@ -216,11 +238,16 @@ class RisingBubble final : public Scene {
     HydrostaticColumn column({{geo.interface_y, geo.height, c.physics.phases[light].eos},
                               {0.0, geo.interface_y, c.physics.phases[heavy].eos}},
                              g, common.background_pressure);
+    const bool own_hydrostatic = p.string("bubble_initial_pressure") == "own_hydrostatic";
+    const double p_centre = column.pressure(geo.bubble_y);
+    const double rho_light = c.physics.phases[light].eos.rho0();
     ParticleTag y0{"y0", {}}, from_bubble{"from_bubble", {}};
     fill_lattice(geo.x_min, geo.x_max, 0.0, geo.height, geo.dx, [&](double x, double y) {
       const bool in_bubble = x * x + (y - geo.bubble_y) * (y - geo.bubble_y) < geo.R * geo.R;
       const PhaseId ph = in_bubble || y > geo.interface_y ? light : heavy;
-      const double rho = c.physics.phases[ph].eos.density(column.pressure(y));
+      const double pressure = in_bubble && own_hydrostatic ? p_centre + rho_light * g * (geo.bubble_y - y)
+                                                           : column.pressure(y);
+      const double rho = c.physics.phases[ph].eos.density(pressure);
       c.particles.add(Vec2{{x, y}}, Vec2{}, rho, rho * geo.dx * geo.dx, ph);
       y0.values.push_back(y);
       from_bubble.values.push_back(in_bubble ? 1.0 : 0.0);

@@ -2,6 +2,11 @@
 // Equation of state, eq. 2 of the seed paper, per phase, plus a background pressure
 // shared by all phases (so that pressure stays continuous across an interface):
 //   p(rho) = B [ (rho / rho0)^gamma - 1 ] + p_background,   B = rho0 c0^2 / gamma.
+// Its elastic (compression) energy per unit mass, zero at rho0, is
+//   e(rho) = int_rho0^rho p(r)/r^2 dr
+//          = B/(rho0 (gamma-1)) [(rho/rho0)^(gamma-1) - 1] + (p_background - B)(1/rho0 - 1/rho)
+//   (gamma = 1: the first term is B/rho0 ln(rho/rho0)),
+// so that d e/dt = (p/rho^2) d rho/dt: the work of the pressure on the particle.
 
 #include <cmath>
 
@@ -34,6 +39,16 @@ class Eos {
     if (ratio <= 0.0) return 0.0;
     if (gamma_is_one_) return rho0_ * ratio;
     return rho0_ * std::pow(ratio, 1.0 / gamma_);
+  }
+
+  // e(rho) = int_rho0^rho p/r^2 dr (see above), written with expm1/log1p so that it
+  // keeps its digits for the small deviations of a weakly compressible fluid.
+  double elastic_energy(double rho) const {
+    const double log_ratio = std::log1p((rho - rho0_) * inv_rho0_);  // ln(rho/rho0)
+    const double first = gamma_is_one_ ? B_ * inv_rho0_ * log_ratio
+                                       : B_ * inv_rho0_ / (gamma_ - 1.0) *
+                                             std::expm1((gamma_ - 1.0) * log_ratio);
+    return first + (p_background_ - B_) * (rho - rho0_) * inv_rho0_ / rho;
   }
 
   // c(rho) = sqrt(dp/drho) = c0 (rho/rho0)^((gamma-1)/2)

@@ -25,8 +25,11 @@ enum class DensityReinit { None, Shepard, Mls };
 enum class SurfaceTensionModel { Csf, Cohesion };  // see surface_tension.hpp
 
 // Bounds of the stability monitor: crossing any ends the run as `unstable`.
+// Each is judged against the particle's own phase: its Mach number |u|/c0 with
+// its phase's reference sound speed, its density against its phase's rho0.
 struct MonitorBounds {
-  double max_speed = std::numeric_limits<double>::infinity();
+  double max_speed = std::numeric_limits<double>::infinity();  // absolute cap on |u|
+  double max_mach = std::numeric_limits<double>::infinity();   // |u| / c0 of the particle's phase
   // A particle that ends a step beyond a wall is reflected back if it is less
   // than this (in units of dx) beyond it; farther is a failure of the wall.
   double max_wall_penetration = 0.5;

@@ -1,7 +1,11 @@
 #pragma once
 // Checks every step that the state is physical and ends the run with a reason
 // when it is not: a non-finite value, a speed or a density deviation beyond the
-// bounds, or a particle outside the domain (through a wall).
+// bounds, or a particle outside the domain (through a wall). Speed and density are
+// judged per phase: the Mach number |u|/c0 against the particle's own phase's
+// reference sound speed, |rho/rho0 - 1| against its own phase's rho0 (a light
+// phase with a sound speed 14 times the heavy one's is not near its compressible
+// limit at the heavy phase's sound speed).
 
 #include <cmath>
 #include <cstdint>
@@ -43,7 +47,11 @@ class StabilityMonitor {
   StateScan scan(const Particles<D>& p, const std::vector<Vec<D>>& acceleration) const {
     StateScan total;
     total.max_density.assign(phases_.size(), 0.0);
-    const double max_speed2 = bounds_.max_speed * bounds_.max_speed;
+    std::vector<double> phase_speed2(phases_.size());  // the Mach bound as a speed, squared
+    for (std::size_t k = 0; k < phases_.size(); ++k) {
+      const double v = std::min(bounds_.max_speed, bounds_.max_mach * phases_[k].eos.sound_speed0());
+      phase_speed2[k] = v * v;
+    }
 #pragma omp parallel
     {
       StateScan local;
@@ -59,7 +67,7 @@ class StabilityMonitor {
         local.max_density_deviation = std::max(local.max_density_deviation, deviation);
         local.max_density[p.phase[i]] = std::max(local.max_density[p.phase[i]], p.density[i]);
         const bool bad = !std::isfinite(s2) || !std::isfinite(a2) || !std::isfinite(deviation) ||
-                         !std::isfinite(norm2(p.position[i])) || s2 > max_speed2 ||
+                         !std::isfinite(norm2(p.position[i])) || s2 > phase_speed2[p.phase[i]] ||
                          deviation > bounds_.max_density_deviation || outside(p.position[i]);
         if (bad && i < local.offender) local.offender = i;
       }
@@ -91,6 +99,10 @@ class StabilityMonitor {
       return fmt::format("{} left the domain at {}", who, format_position(p.position[i]));
     if (speed > bounds_.max_speed)
       return fmt::format("speed {:.4g} above the bound {:.4g}: {}", speed, bounds_.max_speed, who);
+    const double c0 = ph.eos.sound_speed0();
+    if (speed > bounds_.max_mach * c0)
+      return fmt::format("speed {:.4g} = Mach {:.3g} of its phase (c0 = {:.4g}) above the bound Mach {:.3g}: {}",
+                         speed, speed / c0, c0, bounds_.max_mach, who);
     return fmt::format("density deviation |rho/rho0-1| = {:.4g} above the bound {:.4g}: {}",
                        deviation, bounds_.max_density_deviation, who);
   }

@@ -26,7 +26,7 @@ namespace {
 constexpr double radius = 0.25, centre_x = 0.5, centre_y = 0.5, width = 1.0, height = 2.0;
 
 // The benchmark's figures of one group, MooNMD (group 3, the finest level l4),
-// recomputed from its raw time series: ../shared/reference/hysing2009_* (status
+// recomputed from its raw time series, published with the benchmark (status
 // VERIFIED_RAW; case 2's y_c(t=3) interpolated from the same series, 1.1377,
 // TP2D 1.1380). Case 2 has two maxima of the rise velocity; this is the first,
 // the global one.

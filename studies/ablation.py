@@ -44,17 +44,15 @@ from __future__ import annotations
 import argparse
 import functools
 import itertools
-import json
 import math
-import subprocess
 import sys
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .common import command_line, merge_sets, parse_sets, relative, write_manifest
-from .runner import Case, run_cases, sph_executable
-from .scenes import missing_scene_message, scene_info
+from .runner import Case, run_cases
+from .scenes import formulation_names, missing_scene_message, scene_info
 from .tables import plain, write_tables
 
 STUDY = "ablation"
@@ -130,9 +128,7 @@ def _display(path: Path) -> str:
 @functools.lru_cache(maxsize=None)
 def registered_formulations() -> tuple[str, ...]:
     """Every formulation `sph list --json` names (key "formulations"), in its order."""
-    listing = json.loads(subprocess.run([sph_executable(), "list", "--json"], capture_output=True,
-                                        text=True, check=True).stdout)
-    return tuple(f["name"] for f in listing.get("formulations", [])) or (MONAGHAN, CL)
+    return tuple(formulation_names()) or (MONAGHAN, CL)
 
 
 def cases_of(spec: AblationSpec, user_sets: dict) -> tuple[list[Case], dict]:

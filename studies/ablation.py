@@ -175,7 +175,9 @@ def claims(rows: list[dict], spec: AblationSpec) -> list[dict]:
         return None
 
     def first_failure(variant, resolution, name, formulation):
-        mine = sorted({r["density_ratio"] for r in rows if r["formulation"] == formulation}, reverse=True)
+        mine = sorted({r["density_ratio"] for r in rows if r["formulation"] == formulation
+                       and (r["variant"], r.get("resolution"), r["stabilisers"]) == (variant, resolution, name)},
+                      reverse=True)
         for ratio in mine:
             st = status(variant, resolution, name, formulation, ratio)
             if st is not None and st != "completed":
@@ -206,40 +208,42 @@ def claims(rows: list[dict], spec: AblationSpec) -> list[dict]:
 
 
 def heatmaps(spec: AblationSpec, rows: list[dict], out_dir: Path) -> list[dict]:
+    """One figure per variant and value of the axes other than density_ratio, from the rows
+    (variants of one name but different axes share a figure)."""
     from . import plots
     import numpy as np
 
     figures = []
-    for variant in spec.variants:
-        axes = {**spec.axes, **variant.axes}
-        other = [a for a in axes if a != "density_ratio"]
-        ratios = axes.get("density_ratio", [])
-        for values in itertools.product(*(axes[a] for a in other)):
-            point = dict(zip(other, values))
-            mine = [r for r in rows if r["variant"] == variant.name and all(r.get(a) == v for a, v in point.items())]
-            names = [n for n in spec.stabilisers if any(r["stabilisers"] == n for r in mine)]
-            formulations = [f for f in registered_formulations() if any(r["formulation"] == f for r in mine)]
-            if not mine or not names:
-                continue
-            panels = []
-            for f in formulations:
-                fraction = np.full((len(names), len(ratios)), np.nan)
-                text = [["-"] * len(ratios) for _ in names]
-                for r in mine:
-                    if r["formulation"] != f:
-                        continue
-                    iy, ix = names.index(r["stabilisers"]), ratios.index(r["density_ratio"])
-                    fraction[iy, ix] = r["reached_fraction"]
-                    text[iy][ix] = SHORT.get(r["status"], r["status"])
-                    if r["status"] != "completed" and math.isfinite(r["t_star_reached"]):
-                        text[iy][ix] += f"\n{r['t_star_reached']:.2g}"
-                panels.append((f, fraction, text))
-            tag = "_".join(f"{a}{v}" for a, v in point.items())
-            name = f"ablation_{variant.name}_{tag}.png"
-            title = f"{spec.scene}, {variant.name}, {', '.join(f'{a} {v}' for a, v in point.items())}: " \
-                    f"t_star reached / t_end"
-            plots.status_heatmap(panels, "density_ratio", ratios, "stabiliser set", names, title, out_dir / name)
-            figures.append({"title": title, "file": name})
+    axes = list(dict.fromkeys(a for v in spec.variants for a in {**spec.axes, **v.axes}))
+    other = [a for a in axes if a != "density_ratio"]
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["variant"], tuple(r.get(a) for a in other)), []).append(r)
+    order = [v.name for v in spec.variants]
+    for (variant, values), mine in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), g[0][1])):
+        point = dict(zip(other, values))
+        ratios = sorted({r["density_ratio"] for r in mine}, reverse=True)
+        names = [n for n in spec.stabilisers if any(r["stabilisers"] == n for r in mine)]
+        formulations = [f for f in registered_formulations() if any(r["formulation"] == f for r in mine)]
+        panels = []
+        for f in formulations:
+            fraction = np.full((len(names), len(ratios)), np.nan)
+            text = [["-"] * len(ratios) for _ in names]
+            for r in mine:
+                if r["formulation"] != f:
+                    continue
+                iy, ix = names.index(r["stabilisers"]), ratios.index(r["density_ratio"])
+                fraction[iy, ix] = r["reached_fraction"]
+                text[iy][ix] = SHORT.get(r["status"], r["status"])
+                if r["status"] != "completed" and math.isfinite(r["t_star_reached"]):
+                    text[iy][ix] += f"\n{r['t_star_reached']:.2g}"
+            panels.append((f, fraction, text))
+        tag = "_".join(f"{a}{v}" for a, v in point.items())
+        name = f"ablation_{variant}_{tag}.png"
+        title = f"{spec.scene}, {variant}, {', '.join(f'{a} {v}' for a, v in point.items())}: " \
+                f"t_star reached / t_end"
+        plots.status_heatmap(panels, "density_ratio", ratios, "stabiliser set", names, title, out_dir / name)
+        figures.append({"title": title, "file": name})
     return figures
 
 

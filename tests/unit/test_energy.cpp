@@ -2,7 +2,6 @@
 // and its conservation with kinetic energy by both formulations' equations of motion.
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "sph/energy.hpp"
@@ -17,7 +16,8 @@ TEST_CASE("elastic energy of eq. 2: the integral of p/rho^2, in closed form", "[
       const Eos e(0.8, 12.0, gamma, background);
       CHECK(e.elastic_energy(0.8) == 0.0);
       for (double rho : {0.6, 0.79, 0.8001, 0.85, 1.1}) {
-        // Simpson's rule on 2000 intervals: error ~ (rho - rho0)^5 p''''/rho^2 / 2000^4, negligible.
+        // Simpson's rule on 2000 intervals: error ~ (rho - rho0)^5 p''''/rho^2 / 2000^4,
+        // negligible.
         const int m = 2000;
         const double a = 0.8, step = (rho - a) / m;
         double sum = 0.0;

@@ -9,7 +9,6 @@
 //   docs/verification/ablation.md).
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <functional>
 #include <random>
@@ -44,7 +43,8 @@ Setup make_setup(const Field& field, DensityReinit method) {
   s.physics.dx = dx;
   s.physics.h = 1.5 * dx;
   s.physics.density_reinit = method;
-  s.physics.phases = {Phase{"heavy", Eos(1.0, 10.0, 7.0, 0.0)}, Phase{"light", Eos(0.1, 30.0, 1.4, 0.0)}};
+  s.physics.phases = {Phase{"heavy", Eos(1.0, 10.0, 7.0, 0.0)},
+                      Phase{"light", Eos(0.1, 30.0, 1.4, 0.0)}};
   s.boundaries.domain = {Vec2{{0.0, 0.0}}, Vec2{{1.0, 1.0}}};
   s.boundaries.side[0] = {SideKind::FreeSlip, SideKind::FreeSlip};
   s.boundaries.side[1] = {SideKind::FreeSlip, SideKind::FreeSlip};
@@ -83,7 +83,9 @@ std::vector<double> reinitialised(Setup& s) {
   return out;
 }
 
-double distance_to_side_walls(const Vec2& x) { return std::min(x[0], 1.0 - x[0]); }
+double distance_to_side_walls(const Vec2& x) {
+  return std::min(x[0], 1.0 - x[0]);
+}
 
 // The kernel-weighted centroid offset over the particle's own phase, mirrors included.
 Vec2 centroid_offset(const Setup& s, std::size_t i) {
@@ -96,7 +98,8 @@ Vec2 centroid_offset(const Setup& s, std::size_t i) {
     const double r = std::sqrt(norm2(d));
     if (r >= s.physics.support()) continue;
     const double h = s.physics.h, q = r / h;
-    const double W = std::pow(1.0 - 0.5 * q, 4) * (2.0 * q + 1.0);  // Wendland C2 up to its constant
+    const double W =
+        std::pow(1.0 - 0.5 * q, 4) * (2.0 * q + 1.0);  // Wendland C2 up to its constant
     const double V = p.mass[j] / p.density[j];
     sum = sum + d * (V * W);
     weight += V * W;
@@ -110,14 +113,17 @@ TEST_CASE("MLS re-initialisation is exact on a density field linear in x, mirror
           "[reinitialisation]") {
   // Linear in x only: the mirror particles of the bottom and top walls carry the
   // field's own value at their position, so particles next to those walls count.
-  const Field field = [](const Vec2& x, PhaseId ph) { return (ph == 0 ? 1.0 : 0.1) * (1.0 + 0.05 * (x[0] - 0.5)); };
+  const Field field = [](const Vec2& x, PhaseId ph) {
+    return (ph == 0 ? 1.0 : 0.1) * (1.0 + 0.05 * (x[0] - 0.5));
+  };
   Setup s = make_setup(field, DensityReinit::Mls);
   REQUIRE(s.particles.ghost_count() > 0);
   const std::vector<double> rho = reinitialised(s);
   int checked = 0, next_to_bottom_or_top = 0;
   for (std::size_t i = 0; i < s.particles.fluid_count; ++i) {
     const Vec2& x = s.particles.position[i];
-    if (distance_to_side_walls(x) < s.physics.support()) continue;  // mirrors there carry the mirrored x
+    if (distance_to_side_walls(x) < s.physics.support())
+      continue;  // mirrors there carry the mirrored x
     const double exact = field(x, s.particles.phase[i]);
     INFO("particle at " << x[0] << ", " << x[1]);
     CHECK(rho[i] == Approx(exact).epsilon(1e-12));
@@ -128,7 +134,8 @@ TEST_CASE("MLS re-initialisation is exact on a density field linear in x, mirror
   CHECK(next_to_bottom_or_top > 60);
 }
 
-TEST_CASE("MLS re-initialisation is exact on a linear field at a phase interface", "[reinitialisation]") {
+TEST_CASE("MLS re-initialisation is exact on a linear field at a phase interface",
+          "[reinitialisation]") {
   // Linear in x and y, with a jump between the phases: the neighbourhood of an
   // interface particle is one-sided (own phase only), and first-order MLS is still exact.
   const Field field = [](const Vec2& x, PhaseId ph) {
@@ -147,8 +154,9 @@ TEST_CASE("MLS re-initialisation is exact on a linear field at a phase interface
   CHECK(at_interface > 50);
 }
 
-TEST_CASE("Shepard re-initialisation: exact on a constant field, off by grad rho . delta on a linear one",
-          "[reinitialisation]") {
+TEST_CASE(
+    "Shepard re-initialisation: exact on a constant field, off by grad rho . delta on a linear one",
+    "[reinitialisation]") {
   SECTION("constant per phase, everywhere, mirrors included") {
     const Field field = [](const Vec2&, PhaseId ph) { return ph == 0 ? 1.0 : 0.1; };
     Setup s = make_setup(field, DensityReinit::Shepard);
@@ -159,7 +167,8 @@ TEST_CASE("Shepard re-initialisation: exact on a constant field, off by grad rho
   SECTION("linear: the error is the centroid offset's, large at the interface") {
     const Vec2 gradient{{0.05, -0.08}};
     const Field field = [&](const Vec2& x, PhaseId ph) {
-      return (ph == 0 ? 1.0 : 0.1) * (1.0 + gradient[0] * (x[0] - 0.5) + gradient[1] * (x[1] - 0.5));
+      return (ph == 0 ? 1.0 : 0.1) *
+             (1.0 + gradient[0] * (x[0] - 0.5) + gradient[1] * (x[1] - 0.5));
     };
     Setup s = make_setup(field, DensityReinit::Shepard);
     const std::vector<double> rho = reinitialised(s);
@@ -171,12 +180,15 @@ TEST_CASE("Shepard re-initialisation: exact on a constant field, off by grad rho
       const PhaseId ph = s.particles.phase[i];
       const double scale = ph == 0 ? 1.0 : 0.1;
       const Vec2 delta = centroid_offset(s, i);
-      const double predicted = field(x, ph) + scale * (gradient[0] * delta[0] + gradient[1] * delta[1]);
+      const double predicted =
+          field(x, ph) + scale * (gradient[0] * delta[0] + gradient[1] * delta[1]);
       CHECK(rho[i] == Approx(predicted).epsilon(1e-12));
-      if (std::abs(x[1] - interface_y) < dx) largest_interface_offset = std::max(largest_interface_offset, std::abs(delta[1]));
+      if (std::abs(x[1] - interface_y) < dx)
+        largest_interface_offset = std::max(largest_interface_offset, std::abs(delta[1]));
     }
     // At the interface the own-phase neighbourhood is a half disc: its centroid lies
-    // about 4/(3 pi) of the support radius 2h = 3 dx away, ~1.3 dx; a tenth of that is a safe floor.
+    // about 4/(3 pi) of the support radius 2h = 3 dx away, ~1.3 dx; a tenth of that is a safe
+    // floor.
     CHECK(largest_interface_offset > 0.13 * dx);
   }
 }

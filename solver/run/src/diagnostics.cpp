@@ -25,7 +25,8 @@ void Diagnostics::header(const std::vector<Phase>& phases, const std::vector<std
   csv += "\n";
 }
 
-void Diagnostics::row(const Solver<2>& s, double time_unit, const std::vector<double>& probe_values) {
+void Diagnostics::row(const Solver<2>& s, double time_unit,
+                      const std::vector<double>& probe_values) {
   const auto& p = s.particles();
   const auto& phases = s.physics().phases;
   std::vector<double> deviation(phases.size(), 0.0), mach(phases.size(), 0.0);

@@ -1,7 +1,8 @@
 #pragma once
 // The energy budget of the fluid particles: kinetic and elastic energy per phase
 // and the potential energy in the gravity field,
-//   K_k = sum_{i in k} m_i |u_i|^2 / 2,   E_k = sum_{i in k} m_i e_k(rho_i),   P = -sum_i m_i g . x_i,
+//   K_k = sum_{i in k} m_i |u_i|^2 / 2,   E_k = sum_{i in k} m_i e_k(rho_i),   P = -sum_i m_i g .
+//   x_i,
 // e_k the elastic energy per unit mass of phase k's EOS (Eos::elastic_energy).
 // Without dissipation (no artificial or laminar viscosity, no XSPH, no density
 // re-initialisation) K + P + E is a constant of both formulations' equations of

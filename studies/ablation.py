@@ -257,6 +257,8 @@ def main(argv=None) -> int:
     parser.add_argument("--jobs", type=int, default=None)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--quiet", action="store_true")
+    parser.add_argument("--finished-only", action="store_true",
+                        help="run nothing: tables and heat maps of the cases already finished")
     args = parser.parse_args(argv)
     user_sets = parse_sets(args.set)
     for source in args.spec or sorted(p.stem for p in SPEC_DIR.glob("*.toml")):
@@ -274,6 +276,8 @@ def main(argv=None) -> int:
         for name, keys in skipped.items():
             print(f"{STUDY} {spec.name}: set '{name}' skipped: scene '{spec.scene}' has no "
                   f"{', '.join(keys)}", file=sys.stderr)
+        if args.finished_only:
+            cases = [c for c in cases if _finished(c, out_dir)]
         results = run_cases(cases, out_dir, jobs=args.jobs, progress=not args.quiet, record_bad_input=True)
         rows = [row_of(r) for r in results]
         axes = list(dict.fromkeys([a for v in spec.variants for a in {**spec.axes, **v.axes}]))
@@ -296,6 +300,13 @@ def main(argv=None) -> int:
             "figures": figures})
         print(f"tables and heat maps: {out_dir}/", file=sys.stderr)
     return 0
+
+
+def _finished(case: Case, out_dir: Path) -> bool:
+    from .runner import case_key, finished_summary, resolve
+
+    resolved = resolve(case)
+    return finished_summary(out_dir / "runs" / case_key(resolved), resolved) is not None
 
 
 @dataclass

@@ -28,6 +28,10 @@ A spec (studies/specs/ablation/NAME.toml)::
     set = { bubble_initial_pressure = "own_hydrostatic" }
     stabilisers = ["none", "xsph"]   # a subset of the sets (default all)
     axes = { resolution = [8] }      # axes overridden for the variant
+    formulations = ["monaghan"]      # a subset of the registered ones (default all)
+
+A top-level `formulations = [...]` restricts every variant the same way (a
+reduced run on a small machine; the full study runs every registered one).
 
 A set whose keys the scene does not have (e.g. `density_diffusion` before it
 exists) is skipped and named in the tables and the manifest.
@@ -69,6 +73,7 @@ class Variant:
     sets: dict = field(default_factory=dict)
     stabilisers: list | None = None  # None: all
     axes: dict = field(default_factory=dict)
+    formulations: list | None = None  # None: the spec's (default every registered one)
 
 
 @dataclass
@@ -82,6 +87,7 @@ class AblationSpec:
     stabilisers: dict  # name -> keys
     variants: list
     source: str
+    formulations: list | None = None  # None: every registered one
 
 
 def _flatten(table: dict, prefix: str = "") -> dict:
@@ -103,7 +109,7 @@ def load_spec(source: str) -> AblationSpec:
     except OSError as e:
         names = ", ".join(sorted(p.stem for p in SPEC_DIR.glob("*.toml")))
         raise SystemExit(f"error: no ablation spec '{source}' ({e.strerror}); ready specs: {names}") from None
-    known = {"description", "scene", "set", "axes", "baseline", "stabilisers", "variants"}
+    known = {"description", "scene", "set", "axes", "baseline", "stabilisers", "variants", "formulations"}
     unknown = sorted(set(data) - known)
     if unknown or "scene" not in data or "stabilisers" not in data:
         raise SystemExit(f"error: spec {path}: needs 'scene' and 'stabilisers'; unknown keys: "
@@ -111,11 +117,11 @@ def load_spec(source: str) -> AblationSpec:
     variants = [Variant("default")]
     for v in data.get("variants", []):
         variants.append(Variant(v["name"], _flatten(v.get("set", {})), v.get("stabilisers"),
-                                _flatten(v.get("axes", {}))))
+                                _flatten(v.get("axes", {})), v.get("formulations")))
     return AblationSpec(path.stem, data["scene"], data.get("description", ""), _flatten(data.get("set", {})),
                         _flatten(data.get("axes", {})), _flatten(data.get("baseline", {})),
                         {k: _flatten(v) for k, v in data["stabilisers"].items()}, variants,
-                        _display(path))
+                        _display(path), data.get("formulations"))
 
 
 def _display(path: Path) -> str:
@@ -142,8 +148,13 @@ def cases_of(spec: AblationSpec, user_sets: dict) -> tuple[list[Case], dict]:
         axes = {**spec.axes, **variant.axes}
         names = [n for n in spec.stabilisers if (variant.stabilisers is None or n in variant.stabilisers)
                  and n not in skipped]
+        wanted = variant.formulations or spec.formulations
+        unknown = sorted(set(wanted or []) - set(registered_formulations()))
+        if unknown:
+            raise SystemExit(f"error: spec {spec.source}: formulations not registered: {', '.join(unknown)}")
+        formulations = [f for f in registered_formulations() if wanted is None or f in wanted]
         for name in names:
-            for formulation in registered_formulations():
+            for formulation in formulations:
                 for values in itertools.product(*axes.values()):
                     point = dict(zip(axes, values))
                     sets = merge_sets({**spec.sets, **spec.baseline, **spec.stabilisers[name],
@@ -247,6 +258,67 @@ def heatmaps(spec: AblationSpec, rows: list[dict], out_dir: Path) -> list[dict]:
     return figures
 
 
+def _cell(row: dict) -> str:
+    if row["status"] == "completed":
+        return "ok"
+    if row["status"] == "rejected":
+        return "rejected"
+    t = row["t_star_reached"]
+    return f"**{t:.2g}**" if isinstance(t, float) and math.isfinite(t) else row["status"]
+
+
+def doc_block(spec: AblationSpec, rows: list[dict], claim_rows: list[dict], figures: list[dict],
+              command: str, out_dir: Path, doc: Path) -> str:
+    """The results of one spec as markdown for docs: the command, the claims, one matrix per
+    variant, resolution and formulation (ok, or the t_star at which the monitor stopped the
+    run, in bold), the heat maps (copied next to the doc)."""
+    import os
+    import shutil
+
+    out = [f"Command: `{command}` ({len(rows)} runs; {spec.description}).", "",
+           "The paper's claims per set (to the study's t_end; `monaghan_fails_from`: the largest "
+           "ratio at which Monaghan's run did not complete):", ""]
+    columns = ["variant", "resolution", "stabilisers", "claim_1_both_complete_at_0.5",
+               "claim_2_monaghan_fails_at_0.1", "claim_3_cl_completes_at_0.001", "monaghan_fails_from",
+               "cl_fails_from"]
+    from .tables import markdown
+    out += [markdown(claim_rows, columns)]
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["variant"], r.get("resolution"), r["formulation"]), []).append(r)
+    order = [v.name for v in spec.variants]
+    formulation_order = list(registered_formulations())
+    for (variant, resolution, formulation), mine in sorted(
+            groups.items(), key=lambda g: (order.index(g[0][0]), g[0][1], formulation_order.index(g[0][2]))):
+        ratios = sorted({r["density_ratio"] for r in mine}, reverse=True)
+        names = [n for n in spec.stabilisers if any(r["stabilisers"] == n for r in mine)]
+        out.append(f"{formulation}, {variant}, resolution {resolution} (ok, or t* at which the run stopped):\n")
+        out.append("| set | " + " | ".join(f"{x:g}" for x in ratios) + " |")
+        out.append("|---|" + "---|" * len(ratios))
+        for n in names:
+            cells = {r["density_ratio"]: _cell(r) for r in mine if r["stabilisers"] == n}
+            out.append(f"| {n} | " + " | ".join(cells.get(x, "-") for x in ratios) + " |")
+        out.append("")
+    figure_dir = doc.parent / "figures" / STUDY
+    figure_dir.mkdir(parents=True, exist_ok=True)
+    for f in figures:
+        target = figure_dir / f"{spec.name}_{f['file']}"
+        shutil.copyfile(out_dir / f["file"], target)
+        out.append(f"![{f['title']}]({os.path.relpath(target, doc.parent)})\n")
+    return "\n".join(out).rstrip() + "\n"
+
+
+def write_doc(doc: Path, name: str, block: str) -> None:
+    """Replace the text between `<!-- ablation:NAME -->` and `<!-- /ablation:NAME -->` in doc."""
+    text = doc.read_text()
+    begin, end = f"<!-- ablation:{name} -->", f"<!-- /ablation:{name} -->"
+    if begin not in text or end not in text:
+        raise SystemExit(f"error: {doc} has no {begin} ... {end} block")
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    doc.write_text(f"{head}{begin}\n{block}{end}{tail}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python3 -m studies ablation", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -259,6 +331,9 @@ def main(argv=None) -> int:
     parser.add_argument("--quiet", action="store_true")
     parser.add_argument("--finished-only", action="store_true",
                         help="run nothing: tables and heat maps of the cases already finished")
+    parser.add_argument("--doc", type=Path, default=None, metavar="MARKDOWN",
+                        help="also write the results into MARKDOWN between <!-- ablation:SPEC --> and "
+                             "<!-- /ablation:SPEC -->, heat maps into figures/ablation/ beside it")
     args = parser.parse_args(argv)
     user_sets = parse_sets(args.set)
     for source in args.spec or sorted(p.stem for p in SPEC_DIR.glob("*.toml")):
@@ -292,20 +367,28 @@ def main(argv=None) -> int:
         write_manifest(out_dir, {
             "study": STUDY, "spec": spec.name, "scene": spec.scene, "status": "done", "command": command,
             "spec_source": spec.source, "description": spec.description, "sets": {**spec.sets, **user_sets},
-            "cases": len(results), "formulations": list(registered_formulations()),
+            "cases": len(results),
+            "formulations": [f for f in registered_formulations() if any(r["formulation"] == f for r in rows)],
             "stabilisers": spec.stabilisers, "baseline": spec.baseline,
             "skipped_sets": {k: f"scene has no {', '.join(v)}" for k, v in skipped.items()},
             "tables": [{"title": "The paper's claims per stabiliser set (to the study's t_end)", "file": "claims.md"},
                        {"title": "Every run", "file": "ablation.md"}],
             "figures": figures})
         print(f"tables and heat maps: {out_dir}/", file=sys.stderr)
+        if args.doc is not None:
+            block = doc_block(spec, rows, claim_rows, figures, command, out_dir, args.doc)
+            write_doc(args.doc, spec.name, block)
+            print(f"results written into {args.doc}", file=sys.stderr)
     return 0
 
 
 def _finished(case: Case, out_dir: Path) -> bool:
-    from .runner import case_key, finished_summary, resolve
+    from .runner import RejectedCase, case_key, finished_summary, resolve
 
-    resolved = resolve(case)
+    try:
+        resolved = resolve(case)
+    except RejectedCase:
+        return True  # nothing to run: recorded as rejected
     return finished_summary(out_dir / "runs" / case_key(resolved), resolved) is not None
 
 
@@ -321,7 +404,10 @@ class _SpecName:
 
     @property
     def source(self) -> str:
-        return self.spec.source
+        # A ready spec is named by its name; any other file (e.g. a reduced one under
+        # specs/ablation/reduced/) by its path, which command_line keeps only outside studies/specs/.
+        ready = Path(self.spec.source).parent == Path("studies/specs") / STUDY
+        return self.spec.source if ready else f"./{self.spec.source}"
 
 
 if __name__ == "__main__":

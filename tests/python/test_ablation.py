@@ -25,6 +25,7 @@ no_such_stabiliser = { no_such_key = 1.0 }
 name = "mls"
 set = { density_reinit_interval = 5 }
 stabilisers = ["none"]
+formulations = ["colagrossi_landrini", "monaghan"]
 """
 
 
@@ -32,7 +33,9 @@ def test_ablation_runs_every_formulation_and_set_and_writes_its_tables(sph, stud
     spec = tmp_path / "tiny.toml"
     spec.write_text(SPEC)
     out = tmp_path / "out"
-    result = studies("ablation", "--spec", spec, "--out", out, "--jobs", "2", "--quiet")
+    doc = tmp_path / "doc.md"
+    doc.write_text("before\n<!-- ablation:tiny -->\nold\n<!-- /ablation:tiny -->\nafter\n")
+    result = studies("ablation", "--spec", spec, "--out", out, "--jobs", "2", "--quiet", "--doc", doc)
     assert "no_such_stabiliser" in result.stderr and "no_such_key" in result.stderr
     folder = out / "tiny"
     manifest = json.loads((folder / "study.json").read_text())
@@ -40,8 +43,9 @@ def test_ablation_runs_every_formulation_and_set_and_writes_its_tables(sph, stud
     assert manifest["formulations"] == formulations
     assert "no_such_stabiliser" in manifest["skipped_sets"]
     rows = json.loads((folder / "ablation.json").read_text())
-    # (none, xsph) x formulations x 2 ratios, plus the variant's none x formulations x 2 ratios.
-    assert len(rows) == 3 * len(formulations) * 2
+    # (none, xsph) x formulations x 2 ratios, plus the variant's none x its 2 formulations x 2 ratios.
+    assert len(rows) == 2 * len(formulations) * 2 + 2 * 2
+    assert {r["formulation"] for r in rows if r["variant"] == "mls"} == {"colagrossi_landrini", "monaghan"}
     assert {r["stabilisers"] for r in rows} == {"none", "xsph"}
     assert all(r["status"] == "completed" for r in rows)
     claims = json.loads((folder / "claims.json").read_text())
@@ -51,3 +55,7 @@ def test_ablation_runs_every_formulation_and_set_and_writes_its_tables(sph, stud
     assert all(c["claim_3_cl_completes_at_0.001"] == "n/a" for c in claims)  # no 0.001 in this spec
     assert (folder / "ablation_default_resolution8.png").stat().st_size > 0
     assert (folder / "ablation_mls_resolution8.png").stat().st_size > 0
+    text = doc.read_text()
+    assert text.startswith("before\n") and text.endswith("after\n") and "old" not in text
+    assert "| none | ok | ok |" in text  # a set x ratio matrix: every tiny run completes
+    assert (tmp_path / "figures" / "ablation" / "tiny_ablation_mls_resolution8.png").stat().st_size > 0

@@ -23,7 +23,8 @@ namespace {
 
 // The rule text of a key that a configuration covers: "paper: 0; stabilised: 0.02".
 template <class Get>
-std::string configuration_rule(const std::vector<StabiliserConfiguration>& configurations, Get get) {
+std::string configuration_rule(const std::vector<StabiliserConfiguration>& configurations,
+                               Get get) {
   std::string rule = "by configuration:";
   for (const auto& c : configurations) rule += fmt::format(" {} {};", c.name, format_value(get(c)));
   rule.pop_back();
@@ -31,14 +32,16 @@ std::string configuration_rule(const std::vector<StabiliserConfiguration>& confi
 }
 
 template <class Get>
-void derive_from_configuration(ParamSpec& spec, const std::vector<StabiliserConfiguration>& configurations,
+void derive_from_configuration(ParamSpec& spec,
+                               const std::vector<StabiliserConfiguration>& configurations,
                                Get get) {
   if (configurations.empty()) return;
-  spec.derived(configuration_rule(configurations, get), [configurations, get](const ParameterSet& p) {
-    for (const auto& c : configurations)
-      if (c.name == p.string("configuration")) return get(c);
-    return get(configurations.front());
-  });
+  spec.derived(configuration_rule(configurations, get),
+               [configurations, get](const ParameterSet& p) {
+                 for (const auto& c : configurations)
+                   if (c.name == p.string("configuration")) return get(c);
+                 return get(configurations.front());
+               });
 }
 
 }  // namespace
@@ -47,8 +50,9 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
   const std::vector<StabiliserConfiguration>& configs = d.configurations;
   if (!configs.empty()) {
     std::vector<std::string> names;
-    std::string help = "sets the defaults of the stabiliser keys (artificial_viscosity_alpha, xsph_epsilon, "
-                       "density_reinit_interval, density_reinit_method); explicit keys override:";
+    std::string help =
+        "sets the defaults of the stabiliser keys (artificial_viscosity_alpha, xsph_epsilon, "
+        "density_reinit_interval, density_reinit_method); explicit keys override:";
     for (const auto& c : configs) {
       names.push_back(c.name);
       help += fmt::format(" {}: {};", c.name, c.description);
@@ -77,17 +81,19 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
   s.real("cfl", d.cfl, "-", "acoustic Courant number: dt <= cfl h / max(c + |u|)")
       .above(0.0)
       .at_most(2.0);
-  derive_from_configuration(
-      s.real("artificial_viscosity_alpha", d.artificial_viscosity_alpha, "-",
-             "Monaghan artificial viscosity, linear term alpha (0 = off)")
-          .at_least(0.0),
-      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.artificial_viscosity_alpha}; });
+  derive_from_configuration(s.real("artificial_viscosity_alpha", d.artificial_viscosity_alpha, "-",
+                                   "Monaghan artificial viscosity, linear term alpha (0 = off)")
+                                .at_least(0.0),
+                            configs, [](const StabiliserConfiguration& c) {
+                              return ParamValue{c.artificial_viscosity_alpha};
+                            });
   s.real("artificial_viscosity_beta", 0.0, "-",
          "Monaghan artificial viscosity, quadratic term beta")
       .at_least(0.0);
   derive_from_configuration(
       s.real("xsph_epsilon", d.xsph_epsilon, "-",
-             "XSPH correction epsilon as in the seed paper (eps/2 sum m_j/rhobar (u_j-u_i) W); 0 = off")
+             "XSPH correction epsilon as in the seed paper (eps/2 sum m_j/rhobar (u_j-u_i) W); 0 = "
+             "off")
           .at_least(0.0)
           .at_most(2.0),
       configs, [](const StabiliserConfiguration& c) { return ParamValue{c.xsph_epsilon}; });
@@ -106,11 +112,13 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
       s.integer("density_reinit_interval", d.density_reinit_interval, "steps",
                 "re-initialise the density every N steps (0 = never), within each phase")
           .at_least(0),
-      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_interval}; });
+      configs,
+      [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_interval}; });
   derive_from_configuration(
       s.choice("density_reinit_method", "mls", {"mls", "shepard"},
                "density re-initialisation: first-order MLS or Shepard filter"),
-      configs, [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_method}; });
+      configs,
+      [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_method}; });
   s.real("t_end", d.t_end, "t_star", "end time").above(0.0);
   s.real("output.diagnostics_interval", d.diagnostics_interval, "t_star",
          "time between rows of diagnostics.csv")
@@ -123,25 +131,30 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
 namespace {
 
 ParamSpec& declare_density_ratio(ParameterSchema& s, double default_density_ratio) {
-  return s.real("density_ratio", default_density_ratio, "-", "rho_light / rho_heavy").above(0.0).at_most(1.0);
+  return s.real("density_ratio", default_density_ratio, "-", "rho_light / rho_heavy")
+      .above(0.0)
+      .at_most(1.0);
 }
 
 void declare_monitor(ParameterSchema& s) {
-  s.real("monitor.max_mach", 1.0, "-",
-         "stability bound on a particle's Mach number |u|/c0, c0 the reference sound speed of its own "
-         "phase: at Mach 1 a phase is no longer weakly compressible (its density varies by O(Ma^2) = "
-         "O(1), not the ~1% the sound speeds are chosen for); judged per phase because the phases' "
-         "sound speeds differ (c_light = 14 c_heavy at density ratio 0.001 with equal B)")
+  s.real(
+       "monitor.max_mach", 1.0, "-",
+       "stability bound on a particle's Mach number |u|/c0, c0 the reference sound speed of its "
+       "own "
+       "phase: at Mach 1 a phase is no longer weakly compressible (its density varies by O(Ma^2) = "
+       "O(1), not the ~1% the sound speeds are chosen for); judged per phase because the phases' "
+       "sound speeds differ (c_light = 14 c_heavy at density ratio 0.001 with equal B)")
       .above(0.0)
       .infinity_allowed();
   s.real("monitor.max_speed", INFINITY, "velocity",
          "an absolute cap on any particle's speed on top of the Mach bound (inf = none)")
       .above(0.0)
       .infinity_allowed();
-  s.real("monitor.max_density_deviation", 0.2, "-",
-         "stability bound on |rho/rho0 - 1|, rho0 the rest density of the particle's own phase: 20 "
-         "times the ~1% variation the sound speeds are chosen for, so the phase has left the weakly "
-         "compressible regime its EOS (eq. 2) models")
+  s.real(
+       "monitor.max_density_deviation", 0.2, "-",
+       "stability bound on |rho/rho0 - 1|, rho0 the rest density of the particle's own phase: 20 "
+       "times the ~1% variation the sound speeds are chosen for, so the phase has left the weakly "
+       "compressible regime its EOS (eq. 2) models")
       .above(0.0)
       .infinity_allowed();
   s.real("monitor.max_wall_penetration", 0.5, "dx",
@@ -163,14 +176,17 @@ void declare_eos_after_ratio(ParameterSchema& s, std::string heavy_speed_rule,
                [f = std::move(heavy_speed)](const ParameterSet& p) { return f(p); });
   s.real("sound_speed_light", 0.0, "velocity", "reference sound speed of the light phase")
       .above(0.0)
-      .derived("B equal in both phases (our choice; the seed paper does not state one): c_heavy sqrt(gamma_light / (gamma_heavy density_ratio))",
-               [](const ParameterSet& p) {
-                 return p.real("sound_speed_heavy") *
-                        std::sqrt(p.real("gamma_light") /
-                                  (p.real("gamma_heavy") * p.real("density_ratio")));
-               });
-  ParamSpec& pb = s.real("background_pressure", 0.0, "pressure", "constant added to eq. 2 in both phases")
-                      .at_least(0.0);
+      .derived(
+          "B equal in both phases (our choice; the seed paper does not state one): c_heavy "
+          "sqrt(gamma_light / (gamma_heavy density_ratio))",
+          [](const ParameterSet& p) {
+            return p.real("sound_speed_heavy") *
+                   std::sqrt(p.real("gamma_light") /
+                             (p.real("gamma_heavy") * p.real("density_ratio")));
+          });
+  ParamSpec& pb =
+      s.real("background_pressure", 0.0, "pressure", "constant added to eq. 2 in both phases")
+          .at_least(0.0);
   if (background)
     pb.derived(std::move(background_rule),
                [f = std::move(background)](const ParameterSet& p) { return f(p); });
@@ -182,20 +198,24 @@ void declare_physics(ParameterSchema& s, const EosDeclaration& eos,
                      const std::optional<SurfaceTensionDeclaration>& surface_tension) {
   if (surface_tension) {
     ParamSpec& sigma =
-        s.real("surface_tension", 0.0, "force/length",
-               "sigma between the phases (0 = off); pressure jump sigma/R across a drop of radius R")
+        s.real(
+             "surface_tension", 0.0, "force/length",
+             "sigma between the phases (0 = off); pressure jump sigma/R across a drop of radius R")
             .at_least(0.0);
     if (!surface_tension->sigma_rule.empty())
-      sigma.derived(surface_tension->sigma_rule, [f = surface_tension->sigma](const ParameterSet& p) { return f(p); });
+      sigma.derived(surface_tension->sigma_rule,
+                    [f = surface_tension->sigma](const ParameterSet& p) { return f(p); });
     s.choice("surface_tension_model", "csf", {"csf", "cohesion"},
              "csf: continuum surface stress, conservative form (Hu & Adams 2006); cohesion: "
              "same-phase van der Waals attraction with H = 2h (Nugent & Posch 2000)");
   }
-  ParamSpec& ratio = declare_density_ratio(s, eos.density_ratio_rule.empty() ? eos.density_ratio : 0.0);
+  ParamSpec& ratio =
+      declare_density_ratio(s, eos.density_ratio_rule.empty() ? eos.density_ratio : 0.0);
   if (!eos.density_ratio_rule.empty())
-    ratio.derived(eos.density_ratio_rule, [f = eos.density_ratio_of](const ParameterSet& p) { return f(p); });
-  declare_eos_after_ratio(s, eos.heavy_speed_rule, eos.heavy_speed, eos.gamma_light, eos.background_rule,
-                          eos.background);
+    ratio.derived(eos.density_ratio_rule,
+                  [f = eos.density_ratio_of](const ParameterSet& p) { return f(p); });
+  declare_eos_after_ratio(s, eos.heavy_speed_rule, eos.heavy_speed, eos.gamma_light,
+                          eos.background_rule, eos.background);
   declare_monitor(s);
 }
 
@@ -228,8 +248,9 @@ CommonParameters CommonParameters::read(const ParameterSet& p) {
 
   if (p.has("surface_tension")) {
     c.surface_tension = p.real("surface_tension");
-    c.surface_tension_model = p.string("surface_tension_model") == "cohesion" ? SurfaceTensionModel::Cohesion
-                                                                              : SurfaceTensionModel::Csf;
+    c.surface_tension_model = p.string("surface_tension_model") == "cohesion"
+                                  ? SurfaceTensionModel::Cohesion
+                                  : SurfaceTensionModel::Csf;
   }
   c.monitor.max_speed = p.real("monitor.max_speed");
   c.monitor.max_mach = p.real("monitor.max_mach");
@@ -258,7 +279,8 @@ PhysicsConfig<2> CommonParameters::physics(double dx, double rho_heavy) const {
   c.monitor = monitor;
   c.phases = {
       Phase{"heavy", Eos(rho_heavy, sound_speed_heavy, gamma_heavy, background_pressure)},
-      Phase{"light", Eos(rho_heavy * density_ratio, sound_speed_light, gamma_light, background_pressure)},
+      Phase{"light",
+            Eos(rho_heavy * density_ratio, sound_speed_light, gamma_light, background_pressure)},
   };
   return c;
 }

@@ -44,8 +44,9 @@ struct NumericsDefaults {
   std::vector<StabiliserConfiguration> configurations{};
 };
 
-// configuration (if any), formulation, kernel, h_over_dx, integrator, cfl, artificial viscosity, XSPH,
-// density diffusion, the interface term of grenier, density re-initialisation, t_end, output.*.
+// configuration (if any), formulation, kernel, h_over_dx, integrator, cfl, artificial viscosity,
+// XSPH, density diffusion, the interface term of grenier, density re-initialisation, t_end,
+// output.*.
 void declare_numerics(ParameterSchema& schema, const NumericsDefaults& defaults);
 
 // The two-phase EOS as a scene declares it: each default is a value or a rule
@@ -70,8 +71,9 @@ struct SurfaceTensionDeclaration {
 // Declared after the scene's own keys, in this order: surface_tension and
 // surface_tension_model (if the scene has them), density_ratio, gamma_*,
 // sound_speed_*, background_pressure, monitor.*.
-void declare_physics(ParameterSchema& schema, const EosDeclaration& eos,
-                     const std::optional<SurfaceTensionDeclaration>& surface_tension = std::nullopt);
+void declare_physics(
+    ParameterSchema& schema, const EosDeclaration& eos,
+    const std::optional<SurfaceTensionDeclaration>& surface_tension = std::nullopt);
 
 // Every shared parameter, typed.
 struct CommonParameters {

@@ -29,6 +29,7 @@ COMMANDS = {
     "surface-tension": ("studies.surface_tension", "numerical surface tension per formulation; physical models"),
     "viscosity": ("studies.viscosity", "Hysing et al. 2009 benchmark; Reynolds sweep of the rising bubble"),
     "operators-plot": ("studies.operators_plot", "operator errors against h, from `sph verify --case operators`"),
+    "ablation": ("studies.ablation", "formulation x stabiliser set x density ratio: which claim needs which"),
 }
 
 

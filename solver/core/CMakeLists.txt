@@ -7,6 +7,8 @@ add_library(sph_core
   src/rates_quintic.cpp
   src/solver.cpp
   src/surface_tension.cpp
+  src/dummy_walls.cpp
+  src/wall_geometry.cpp
 )
 target_include_directories(sph_core PUBLIC include)
 target_link_libraries(sph_core

@@ -11,6 +11,8 @@ add_library(sph_scenes
   src/static_drop.cpp
   src/square_drop.cpp
   src/hysing_bubble.cpp
+  src/walls.cpp
+  src/dam_break.cpp
 )
 target_include_directories(sph_scenes PUBLIC include)
 target_link_libraries(sph_scenes

@@ -11,13 +11,18 @@ namespace sph {
 namespace {
 
 template <int D>
-Box<D> grid_region(const Boundaries<D>& b, double radius) {
-  // Walls and open sides: room for one layer of mirror particles (or escapees).
+Box<D> grid_region(const Boundaries<D>& b, double radius, const WallParticles<D>& walls) {
+  // Walls and open sides: room for one layer of mirror particles (or escapees),
+  // and the dummy wall particles.
   Box<D> r = b.domain;
   for (int a = 0; a < D; ++a) {
     if (b.periodic(a)) continue;
     r.lo[a] -= radius;
     r.hi[a] += radius;
+    for (const Vec<D>& x : walls.position) {
+      r.lo[a] = std::min(r.lo[a], x[a] - 0.5 * radius);
+      r.hi[a] = std::max(r.hi[a], x[a] + 0.5 * radius);
+    }
   }
   return r;
 }
@@ -30,6 +35,7 @@ Solver<D>::Solver(Case<D> c)
       ghosts_(case_.boundaries,
               case_.physics.interaction_support() + case_.physics.neighbour_skin * case_.physics.h,
               case_.physics.gravity),
+      dummy_walls_(case_.walls, case_.physics),
       monitor_(case_.physics.monitor, case_.boundaries, case_.physics.phases) {
   const PhysicsConfig<D>& cfg = case_.physics;
   if (!(cfg.h > 0.0)) throw std::invalid_argument("physics: smoothing length h must be > 0");
@@ -46,12 +52,12 @@ Solver<D>::Solver(Case<D> c)
   case_.boundaries.validate(list_radius_);
 
   for (const auto& ph : cfg.phases) eos_.push_back(ph.eos);
-  grid_ = CellGrid<D>(grid_region(case_.boundaries, list_radius_), list_radius_,
+  grid_ = CellGrid<D>(grid_region(case_.boundaries, list_radius_, case_.walls), list_radius_,
                       case_.boundaries.periodic_axes());
   forces_ = make_pair_forces(cfg);
   surface_tension_ = make_surface_tension(cfg);
   // Room for the mirror particles of a few layers, so ghosts rarely reallocate.
-  p.reserve(p.fluid_count * 2 + 64);
+  p.reserve(p.fluid_count * 2 + 64 + dummy_walls_.copies());
 
   rebuild();
   evaluate(RatePart::All);
@@ -75,7 +81,7 @@ void Solver<D>::wrap_periodic() {
 }
 
 template <int D>
-void Solver<D>::prepare_sources() {
+void Solver<D>::prepare_sources(RatePart part) {
   Particles<D>& p = case_.particles;
   // No wrapping here: the list's periodic shifts were computed for the positions
   // at its build, so particles wrap only in rebuild() (they overshoot a periodic
@@ -84,11 +90,19 @@ void Solver<D>::prepare_sources() {
   for (std::size_t i = 0; i < p.fluid_count; ++i)
     p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
   ghosts_.update(p, eos_);
+  dummy_walls_.update(p, eos_, part);
 }
 
 template <int D>
 void Solver<D>::evaluate(RatePart part) {
-  prepare_sources();
+  // No-slip dummy walls give the two parts different wall velocities (dummy_walls.hpp).
+  if (part == RatePart::All && dummy_walls_.no_slip()) {
+    evaluate(RatePart::Momentum);
+    evaluate(RatePart::Continuity);
+    rates_fresh_ = true;
+    return;
+  }
+  prepare_sources(part);
   const NeighbourContext<D> context{case_.particles, list_};
   forces_->evaluate(context, rates_, part);
   if (surface_tension_ && part != RatePart::Continuity) surface_tension_->add(context, ghosts_, rates_);
@@ -148,9 +162,15 @@ void Solver<D>::rebuild() {
   for (std::size_t i = 0; i < p.fluid_count; ++i)
     p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
   ghosts_.update(p, eos_);
+  dummy_walls_.append(p);
   peak_particles_ = std::max(peak_particles_, p.size());
   grid_.build(p.position.data(), p.size());
   list_.build(grid_, p.position.data(), p.fluid_count, list_radius_);
+  if (dummy_walls_.active()) {
+    dummy_walls_.keep_own_phase(list_, p);
+    dummy_walls_.find_neighbours(grid_, p, list_radius_);
+    dummy_walls_.update(p, eos_, RatePart::All);
+  }
   built_position_.assign(p.position.begin(), p.position.begin() + p.fluid_count);
   ++rebuilds_;
 }
@@ -168,6 +188,24 @@ bool Solver<D>::reflect_through_walls() {
         fmt::format("particle {} ({}) crossed a wall by more than {} dx", p.id[r.offender],
                     case_.physics.phases[p.phase[r.offender]].name, bounds.max_wall_penetration)};
     return false;
+  }
+  if (dummy_walls_.active()) {
+    // A dummy wall is no symmetry plane: a particle beyond it is counted, not put back.
+    const double dx = case_.physics.dx;
+    const WallCrossing c = dummy_walls_.crossings(p, bounds.max_wall_penetration * dx);
+    crossings_ += c.count;
+    deepest_crossing_ = std::max(deepest_crossing_, c.deepest / dx);
+    if (c.too_deep()) {
+      const Vec<D>& x = p.position[c.offender];
+      std::string at;
+      for (int a = 0; a < D; ++a) at += fmt::format("{}{:.4g}", a ? ", " : "", x[a]);
+      instability_ = Instability{
+          time_, steps_,
+          fmt::format("particle {} ({}) crossed a wall at ({}), more than {} dx beyond its surface",
+                      p.id[c.offender], case_.physics.phases[p.phase[c.offender]].name, at,
+                      bounds.max_wall_penetration)};
+      return false;
+    }
   }
   return true;
 }

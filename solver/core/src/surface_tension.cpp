@@ -59,6 +59,8 @@ class Csf final : public SurfaceTension<D> {
     }
     for (std::size_t k = 0; k < ghosts.images(); ++k)
       gradient_[fluid + k] = ghosts.mirror_vector(k, gradient_[ghosts.source(k)]);
+    // Dummy wall particles (after the mirror ones) carry no interface: T = 0.
+    for (std::size_t j = fluid + ghosts.images(); j < all; ++j) gradient_[j] = Vec<D>{};
 
       // T = sigma (|n| I - n n^T / |n|), as the formulation's pressure term (T or T/rho^2).
 #pragma omp parallel for schedule(static)

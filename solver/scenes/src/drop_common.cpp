@@ -1,4 +1,5 @@
 #include "drop_common.hpp"
+#include "walls.hpp"
 
 #include <fmt/format.h>
 
@@ -217,6 +218,7 @@ ParameterSchema drop_schema(const DropDefaults& d) {
       });
   declare_monitor(s, "sound_speed_heavy",
                   [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+  declare_wall_model(s);
   return s;
 }
 
@@ -278,6 +280,7 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
   built.probes = std::make_unique<DropProbes>(
       g, c.boundaries,
       ColourField(c.physics.kernel, c.physics.h, domain, side == SideKind::Periodic), sigma, far);
+  apply_wall_model(p, c);
   return built;
 }
 

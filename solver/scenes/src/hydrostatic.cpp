@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
 
@@ -104,6 +105,7 @@ class Hydrostatic final : public Scene {
     declare_two_phase_eos(s, 0.5, "10 sqrt(g H): density varies by about 1%",
                           [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * total_height(p)); });
     declare_monitor(s, "sound_speed_heavy", [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+    declare_wall_model(s);
     return s;
   }
 
@@ -140,6 +142,7 @@ class Hydrostatic final : public Scene {
     built.time_unit = std::sqrt(H / g);
     built.t_end_star = p.real("t_end");
     built.probes = std::make_unique<HydrostaticProbes>(column, W, H, dx, g, rho_heavy);
+    apply_wall_model(p, c);
     return built;
   }
 };

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/phase_contour.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
@@ -183,6 +184,7 @@ class HysingBubble final : public Scene {
     declare_surface_tension(s, "24.5 (case 1), 1.96 (case 2)",
                             [](const ParameterSet& p) { return chosen(p).surface_tension; });
     declare_monitor(s, "sound_speed_heavy", [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+    declare_wall_model(s);
     return s;
   }
 
@@ -230,6 +232,7 @@ class HysingBubble final : public Scene {
     built.time_unit = 1.0;
     built.t_end_star = p.real("t_end");
     built.probes = std::make_unique<HysingProbes>(dx, test_case, benchmark);
+    apply_wall_model(p, c);
     return built;
   }
 };

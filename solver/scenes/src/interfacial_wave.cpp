@@ -32,6 +32,7 @@
 
 #include "sph/measures/colour_field.hpp"
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/damped_cosine_fit.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
@@ -197,6 +198,7 @@ class InterfacialWave final : public Scene {
         });
     declare_monitor(s, "sound_speed_heavy",
                     [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+    declare_wall_model(s);
     return s;
   }
 
@@ -262,6 +264,7 @@ class InterfacialWave final : public Scene {
     domain.hi = Vec2{{L, H}};
     built.probes = std::make_unique<InterfacialWaveProbes>(
         mode, ColourField(c.physics.kernel, c.physics.h, domain, true), dx, period);
+    apply_wall_model(p, c);
     return built;
   }
 };

@@ -23,6 +23,7 @@
 
 #include "sph/measures/colour_field.hpp"
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
 
@@ -165,6 +166,7 @@ class RayleighTaylor final : public Scene {
         [](const ParameterSet&) { return 10.0 * std::sqrt(g * height); }, 7.0);
     declare_monitor(s, "sound_speed_heavy",
                     [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+    declare_wall_model(s);
     return s;
   }
 
@@ -209,6 +211,7 @@ class RayleighTaylor final : public Scene {
     built.probes = std::make_unique<RayleighTaylorProbes>(
         ColourField(c.physics.kernel, c.physics.h, domain, sides == SideKind::Periodic),
         potential0);
+    apply_wall_model(p, c);
     return built;
   }
 };

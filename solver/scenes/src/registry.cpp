@@ -11,6 +11,7 @@ std::unique_ptr<Scene> make_rayleigh_taylor();
 std::unique_ptr<Scene> make_static_drop();
 std::unique_ptr<Scene> make_square_drop();
 std::unique_ptr<Scene> make_hysing_bubble();
+std::unique_ptr<Scene> make_dam_break();
 }  // namespace scenes
 
 const std::vector<std::unique_ptr<Scene>>& all_scenes() {
@@ -23,6 +24,7 @@ const std::vector<std::unique_ptr<Scene>>& all_scenes() {
     v.push_back(scenes::make_static_drop());
     v.push_back(scenes::make_square_drop());
     v.push_back(scenes::make_hysing_bubble());
+    v.push_back(scenes::make_dam_break());
     return v;
   }();
   return all;

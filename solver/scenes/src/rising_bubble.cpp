@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/interface_measures.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
@@ -170,6 +171,7 @@ class RisingBubble final : public Scene {
                           });
     // The paper names the phases X (heavy) and Y (light); gamma_heavy 7, gamma_light 1.4 as air.
     declare_monitor(s, "sound_speed_heavy", [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+    declare_wall_model(s);
     return s;
   }
 
@@ -231,6 +233,8 @@ class RisingBubble final : public Scene {
     built.time_unit = std::sqrt(geo.R / g);
     built.t_end_star = p.real("t_end");
     built.probes = std::make_unique<BubbleProbes>(geo, c.boundaries);
+    // The axis of a half bubble is a symmetry plane: it stays a mirror wall.
+    apply_wall_model(p, c, {{{geo.symmetric, false}, {false, false}}});
     return built;
   }
 };

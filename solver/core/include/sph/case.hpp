@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sph/boundaries.hpp"
+#include "sph/dummy_walls.hpp"
 #include "sph/particles.hpp"
 #include "sph/physics.hpp"
 #include "sph/rates.hpp"
@@ -17,6 +18,7 @@ struct Case {
   std::vector<ParticleTag> tags;  // per fluid particle, carried through reordering
   PhysicsConfig<D> physics;
   Boundaries<D> boundaries;
+  WallParticles<D> walls;  // dummy walls (fixed particles); empty: mirror walls only
   std::vector<std::shared_ptr<ExtraForce<D>>> extra_forces;
 };
 

@@ -2,8 +2,12 @@
 // Equation of state, eq. 2 of the seed paper, per phase, plus a background pressure
 // shared by all phases (so that pressure stays continuous across an interface):
 //   p(rho) = B [ (rho / rho0)^gamma - 1 ] + p_background,   B = rho0 c0^2 / gamma.
+// Optionally bounded below (`with_pressure_floor`): a liquid with a free surface
+// and nothing outside takes no tension (p >= 0); unbounded by default.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sph {
 
@@ -26,7 +30,15 @@ class Eos {
   double B() const { return B_; }
   double background_pressure() const { return p_background_; }
 
-  double pressure(double rho) const { return B_ * (power(rho * inv_rho0_) - 1.0) + p_background_; }
+  double pressure(double rho) const {
+    return std::max(B_ * (power(rho * inv_rho0_) - 1.0) + p_background_, p_floor_);
+  }
+  double pressure_floor() const { return p_floor_; }
+  Eos with_pressure_floor(double p_min) const {
+    Eos e = *this;
+    e.p_floor_ = p_min;
+    return e;
+  }
 
   // Inverse of eq. 2; clamps at the cavitation limit p = p_background - B (rho -> 0).
   double density(double p) const {
@@ -54,6 +66,7 @@ class Eos {
   }
 
   double rho0_ = 1.0, c0_ = 1.0, gamma_ = 7.0, B_ = 1.0 / 7.0, p_background_ = 0.0;
+  double p_floor_ = -std::numeric_limits<double>::infinity();
   double inv_rho0_ = 1.0;
   bool gamma_is_seven_ = true, gamma_is_one_ = false;
 };

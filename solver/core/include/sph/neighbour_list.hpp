@@ -71,6 +71,22 @@ class NeighbourList {
     }
   }
 
+  // Drops the entries for which keep(target, entry) is false, keeping the order
+  // of the others (dummy walls: each fluid particle keeps only the wall state
+  // of its own phase). Sequential and in place: deterministic, no allocation.
+  template <class Keep>
+  void keep_if(Keep keep) {
+    std::uint32_t out = 0;
+    for (std::size_t i = 0; i + 1 < offset_.size(); ++i) {
+      const std::uint32_t first = offset_[i], last = offset_[i + 1];
+      offset_[i] = out;
+      for (std::uint32_t e = first; e < last; ++e)
+        if (keep(i, entries_[e])) entries_[out++] = entries_[e];
+    }
+    if (!offset_.empty()) offset_.back() = out;
+    entries_.resize(out);
+  }
+
   std::size_t targets() const { return offset_.empty() ? 0 : offset_.size() - 1; }
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
   std::uint32_t end(std::size_t i) const { return offset_[i + 1]; }

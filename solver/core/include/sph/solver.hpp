@@ -13,6 +13,8 @@
 // Positions on a periodic axis are wrapped into the domain at rebuilds only (the
 // list's image shifts hold until the next one), so between rebuilds a particle may
 // lie outside by less than half the skin.
+// Dummy walls (dummy_walls.hpp): their particles follow the mirror particles,
+// are re-appended at each rebuild and get their state in every pass.
 // Time step: dt = min(cfl h / max(c + |u|), f_force sqrt(h/|a|_max), f_visc h^2/nu_max),
 // with each phase's sound speed at its largest current density; with surface
 // tension the force limit also holds dt <= f_cap sqrt(rho_min h^3 / (2 pi sigma)).
@@ -56,6 +58,10 @@ class Solver {
   std::uint64_t evaluations() const { return evaluations_; }
   std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
   std::uint64_t wall_reflections() const { return reflections_; }
+  // Dummy walls: fluid particles found beyond a wall surface (summed over steps), the deepest.
+  std::uint64_t wall_crossings() const { return crossings_; }
+  double deepest_wall_crossing() const { return deepest_crossing_; }
+  const DummyWalls<D>& dummy_walls() const { return dummy_walls_; }
   std::uint64_t pair_interactions() const { return pair_interactions_; }
   std::size_t peak_particle_count() const { return peak_particles_; }
 
@@ -65,7 +71,7 @@ class Solver {
 
  private:
   void evaluate(RatePart part);  // rates_ (the part named) at the current state
-  void prepare_sources();  // pressure and mirror particles from the current state
+  void prepare_sources(RatePart part = RatePart::All);  // pressure, mirror and wall particles
   void wrap_periodic();
   void rebuild();          // reorder by cell, choose mirror particles, build the neighbour list
   double max_displacement() const;
@@ -75,6 +81,7 @@ class Solver {
 
   Case<D> case_;
   GhostGenerator<D> ghosts_;
+  DummyWalls<D> dummy_walls_;
   CellGrid<D> grid_;
   NeighbourList<D> list_;
   double list_radius_ = 0.0;
@@ -105,6 +112,8 @@ class Solver {
   double last_max_speed_ = 0.0;
   std::uint64_t evaluations_ = 0, pair_interactions_ = 0, rebuilds_ = 0, reflections_ = 0;
   std::size_t peak_particles_ = 0;
+  std::uint64_t crossings_ = 0;
+  double deepest_crossing_ = 0.0;
   std::optional<Instability> instability_;
 };
 

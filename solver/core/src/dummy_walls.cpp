@@ -191,6 +191,5 @@ WallCrossing DummyWalls<D>::crossings(const Particles<D>& p, double limit) const
 }
 
 template class DummyWalls<2>;
-template class DummyWalls<3>;
 
 }  // namespace sph

@@ -260,20 +260,16 @@ class DamBreak final : public Scene {
     s.real("sensor_diameter", 0.02, "H",
            "face of the wall pressure sensors over which the pressure is averaged")
         .above(0.0);
-    declare_two_phase_eos(s, 0.001,
-                          "10 sqrt(2 g H): ten times the front speed sqrt(2 g H) of Martin & Moyce",
-                          [](const ParameterSet&) { return 10.0 * std::sqrt(2.0); });
-    s.real("pressure_floor", 0.0, "pressure",
-           "lower bound of the water pressure: a free surface takes no tension")
+    declare_physics(s, {.density_ratio = 0.001,
+                        .heavy_speed_rule = "10 sqrt(2 g H): ten times the front speed sqrt(2 g H) of Martin & Moyce",
+                        .heavy_speed = [](const ParameterSet&) { return 10.0 * std::sqrt(2.0); },
+                        .gamma_light = 1.4});
+    s.real("pressure_floor", 0.0, "pressure", "lower bound of the water pressure: a free surface takes no tension")
         .infinity_allowed()
         .derived("0 with light_phase = none (nothing outside the water pulls on it), -inf with air",
                  [](const ParameterSet& p) -> ParamValue {
-                   return p.string("light_phase") == "none"
-                              ? 0.0
-                              : -std::numeric_limits<double>::infinity();
+                   return p.string("light_phase") == "none" ? 0.0 : -std::numeric_limits<double>::infinity();
                  });
-    declare_monitor(s, "sound_speed_heavy",
-                    [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
     declare_wall_model(s, "dummy");
     return s;
   }
@@ -298,9 +294,8 @@ class DamBreak final : public Scene {
 
     BuiltScene built;
     Case<2>& c = built.initial;
-    apply_numerics(p, dx, c.physics);
-    apply_monitor(p, c.physics);
-    apply_two_phase_eos(p, 1.0, c.physics);
+    const CommonParameters common = CommonParameters::read(p);
+    c.physics = common.physics(dx, 1.0);
     c.physics.phases[water].name = "water";
     c.physics.phases[air].name = "air";
     if (!tank.air) c.physics.phases.resize(1);
@@ -339,7 +334,7 @@ class DamBreak final : public Scene {
 
     // Hydrostatic start: air at rest from the lid down, the column below the air's weight.
     const Eos& water_eos = c.physics.phases[water].eos;
-    const double pb = p.real("background_pressure");
+    const double pb = common.background_pressure;
     const double rho_air = tank.air ? c.physics.phases[air].eos.rho0() : 0.0;
     const double thickness = wall_layers(c.physics) * dx;
     fill_lattice(0.0, tank.length, 0.0, tank.height, dx, [&](double x, double y) {
@@ -365,7 +360,7 @@ class DamBreak final : public Scene {
       apply_wall_model(p, c);
 
     built.time_unit = std::sqrt(1.0 / g);
-    built.t_end_star = p.real("t_end");
+    built.output = common.output;
     built.probes = std::make_unique<DamBreakProbes>(tank, c.physics.kernel, c.physics.h,
                                                     p.real("sensor_diameter"));
     return built;

@@ -8,6 +8,7 @@
 
 #include "sph/measures/colour_field.hpp"
 #include "sph/measures/interface_measures.hpp"
+#include "sph/measures/iso_contour.hpp"
 
 namespace sph::scenes {
 using namespace sph::measures;
@@ -24,8 +25,8 @@ struct DropGeometry {
   double radius() const { return std::sqrt(area0 / pi); }  // of the circle of equal area
 };
 
-// Length of the iso-line f = 0 by marching squares over the grid points of
-// spacing `step` covering [lo, hi]; f < 0 where NaN.
+// Length of the iso-line f = 0 over the grid points of spacing `step` covering
+// [lo, hi]; f < 0 where NaN.
 double iso_line_length(const std::function<double(const Vec2&)>& f, Vec2 lo, Vec2 hi, double step) {
   const int nx = static_cast<int>(std::ceil((hi[0] - lo[0]) / step)) + 1;
   const int ny = static_cast<int>(std::ceil((hi[1] - lo[1]) / step)) + 1;
@@ -36,41 +37,7 @@ double iso_line_length(const std::function<double(const Vec2&)>& f, Vec2 lo, Vec
       const double value = f(Vec2{{lo[0] + i * step, lo[1] + j * step}});
       v[static_cast<std::size_t>(j) * nx + i] = std::isfinite(value) ? value : -1.0;
     }
-  auto at = [&](int i, int j) { return v[static_cast<std::size_t>(j) * nx + i]; };
-  double length = 0.0;
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      // Corners counter-clockwise from (i, j); crossings on edges bottom, right, top, left.
-      const double c[4] = {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
-      const double corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-      double px[4], py[4];
-      bool cut[4] = {false, false, false, false};
-      int cuts = 0;
-      for (int e = 0; e < 4; ++e) {
-        const double a = c[e], b = c[(e + 1) % 4];
-        if ((a > 0.0) == (b > 0.0)) continue;
-        const double s = a / (a - b);
-        px[e] = corner[e][0] + s * (corner[(e + 1) % 4][0] - corner[e][0]);
-        py[e] = corner[e][1] + s * (corner[(e + 1) % 4][1] - corner[e][1]);
-        cut[e] = true;
-        ++cuts;
-      }
-      auto segment = [&](int a, int b) { return std::hypot(px[a] - px[b], py[a] - py[b]) * step; };
-      if (cuts == 2) {
-        int a = -1, b = -1;
-        for (int e = 0; e < 4; ++e)
-          if (cut[e]) (a < 0 ? a : b) = e;
-        length += segment(a, b);
-      } else if (cuts == 4) {
-        // Saddle: the centre's sign decides which corners connect.
-        const bool centre = 0.25 * (c[0] + c[1] + c[2] + c[3]) > 0.0;
-        if (centre == (c[0] > 0.0))
-          length += segment(0, 1) + segment(2, 3);
-        else
-          length += segment(0, 3) + segment(1, 2);
-      }
-    }
-  return length;
+  return iso_contour(v, nx, ny, step, 0.0).length;
 }
 
 class DropProbes final : public SceneProbes {
@@ -194,19 +161,16 @@ ParameterSchema drop_schema(const DropDefaults& d) {
   s.choice("drop", "heavy", {"heavy", "light"}, "phase of the drop (the other phase surrounds it)");
   s.choice("walls", "periodic", {"periodic", "free_slip"},
            "the box sides: periodic or free-slip walls");
-  declare_surface_tension(s);
-  declare_two_phase_eos(
-      s, 0.5,
-      "20 sqrt(max(sigma, 1) / (rho_heavy R)): the Laplace pressure changes the "
-      "density by < 0.3%",
-      [](const ParameterSet& p) {
-        return 20.0 * std::sqrt(std::max(p.real("surface_tension"), 1.0));
-      },
-      1.4,
-      "10 max(sigma, 1) / R, plus 2 sigma / h with csf or 2 K = 3 pi sigma / (4 h) "
-      "with cohesion: keeps the pressure positive where the interface's tension "
-      "(of order sigma/h) pulls (tensile instability otherwise)",
-      [](const ParameterSet& p) {
+  declare_physics(
+      s,
+      {.density_ratio = 0.5,
+       .heavy_speed_rule = "20 sqrt(max(sigma, 1) / (rho_heavy R)): the Laplace pressure changes the "
+                           "density by < 0.3%",
+       .heavy_speed = [](const ParameterSet& p) { return 20.0 * std::sqrt(std::max(p.real("surface_tension"), 1.0)); },
+       .background_rule = "10 max(sigma, 1) / R, plus 2 sigma / h with csf or 2 K = 3 pi sigma / (4 h) "
+                          "with cohesion: keeps the pressure positive where the interface's tension "
+                          "(of order sigma/h) pulls (tensile instability otherwise)",
+       .background = [](const ParameterSet& p) {
         const double sigma = p.real("surface_tension");
         const double h = p.real("h_over_dx") / static_cast<double>(p.integer("resolution"));
         double pb = 10.0 * std::max(sigma, 1.0);
@@ -215,9 +179,8 @@ ParameterSchema drop_schema(const DropDefaults& d) {
         else
           pb += 2.0 * sigma / h;
         return pb;
-      });
-  declare_monitor(s, "sound_speed_heavy",
-                  [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+      }},
+      SurfaceTensionDeclaration{});
   declare_wall_model(s);
   return s;
 }
@@ -243,10 +206,8 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
 
   BuiltScene built;
   Case<2>& c = built.initial;
-  apply_numerics(p, g.dx, c.physics);
-  apply_monitor(p, c.physics);
-  apply_surface_tension(p, c.physics);
-  apply_two_phase_eos(p, 1.0, c.physics);
+  const CommonParameters common = CommonParameters::read(p);
+  c.physics = common.physics(g.dx, 1.0);
   const SideKind side = side_kind(p.string("walls"));
   c.boundaries = box_boundaries(0.0, g.box, 0.0, g.box, side, side, side, side);
 
@@ -262,7 +223,7 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
   });
   // A circle starts in Laplace balance, p_drop = p_outer + sigma/R (R of the particles' area).
   const double sigma = c.physics.surface_tension;
-  const double p_b = p.real("background_pressure");
+  const double p_b = common.background_pressure;
   const double p_drop = shape == DropShape::Circle ? p_b + sigma / g.radius() : p_b;
   for (const Vec2& x : positions) {
     const bool in = inside(x[0], x[1]);
@@ -272,7 +233,7 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
   }
 
   built.time_unit = 1.0;
-  built.t_end_star = p.real("t_end");
+  built.output = common.output;
   const double far = c.physics.support() + c.physics.interaction_support();
   Box<2> domain;
   domain.lo = Vec2{{0.0, 0.0}};

@@ -18,6 +18,7 @@
 #include "walls.hpp"
 #include "sph/measures/phase_contour.hpp"
 #include "sph/references/hydrostatic_column.hpp"
+#include "sph/references/hysing2009.hpp"
 #include "sph/scene.hpp"
 
 namespace sph::scenes {
@@ -25,17 +26,6 @@ using namespace sph::measures;
 namespace {
 
 constexpr double radius = 0.25, centre_x = 0.5, centre_y = 0.5, width = 1.0, height = 2.0;
-
-// The benchmark's figures of one group, MooNMD (group 3, the finest level l4),
-// recomputed from its raw time series: ../shared/reference/hysing2009_* (status
-// VERIFIED_RAW; case 2's y_c(t=3) interpolated from the same series, 1.1377,
-// TP2D 1.1380). Case 2 has two maxima of the rise velocity; this is the first,
-// the global one.
-struct Reference {
-  double rise_velocity_max, t_rise_velocity_max, circularity_min, t_circularity_min, y_centroid_t3;
-};
-constexpr Reference moonmd[2] = {{0.2417, 0.9239, 0.9013, 1.9000, 1.0818},
-                                 {0.2502, 0.7317, 0.5144, 3.0000, 1.1377}};
 
 struct TestCase {
   double density_ratio, viscosity_light, surface_tension;
@@ -111,7 +101,7 @@ class HysingProbes final : public SceneProbes {
   }
 
   nlohmann::json metrics(const Solver<2>&) override {
-    const Reference& r = moonmd[test_case_ - 1];
+    const references::HysingFigures& r = references::hysing2009_moonmd[test_case_ - 1];
     auto error = [](double value, double reference) { return (value - reference) / reference; };
     return {
         {"benchmark_parameters", benchmark_},
@@ -173,17 +163,16 @@ class HysingBubble final : public Scene {
         .derived("1 (case 1), 0.1 (case 2)",
                  [](const ParameterSet& p) { return chosen(p).viscosity_light; });
     s.real("g", gravity, "m/s^2", "gravity").above(0.0);
-    declare_two_phase_eos(
-        s, "rho_2/rho_1: 0.1 (case 1), 0.001 (case 2)",
-        [](const ParameterSet& p) { return chosen(p).density_ratio; },
-        // The flow is slow (|u| < 0.3) but the column is deep: its hydrostatic
-        // compression g H / c^2 must stay ~1%, which needs c = 10 sqrt(g H) = 14,
-        // some 50 times the largest speed (10 times would compress the bottom by 30%).
-        "10 sqrt(g H), H = 2: hydrostatic compression g H/c^2 = 1%",
-        [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * height); });
-    declare_surface_tension(s, "24.5 (case 1), 1.96 (case 2)",
-                            [](const ParameterSet& p) { return chosen(p).surface_tension; });
-    declare_monitor(s, "sound_speed_heavy", [](const ParameterSet& p) { return p.real("sound_speed_heavy"); });
+    // The flow is slow (|u| < 0.3) but the column is deep: its hydrostatic
+    // compression g H / c^2 must stay ~1%, which needs c = 10 sqrt(g H) = 14,
+    // some 50 times the largest speed (10 times would compress the bottom by 30%).
+    declare_physics(s,
+                    {.density_ratio_rule = "rho_2/rho_1: 0.1 (case 1), 0.001 (case 2)",
+                     .density_ratio_of = [](const ParameterSet& p) { return chosen(p).density_ratio; },
+                     .heavy_speed_rule = "10 sqrt(g H), H = 2: hydrostatic compression g H/c^2 = 1%",
+                     .heavy_speed = [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * height); }},
+                    SurfaceTensionDeclaration{"24.5 (case 1), 1.96 (case 2)",
+                                              [](const ParameterSet& p) { return chosen(p).surface_tension; }});
     declare_wall_model(s);
     return s;
   }
@@ -202,10 +191,8 @@ class HysingBubble final : public Scene {
 
     BuiltScene built;
     Case<2>& c = built.initial;
-    apply_numerics(p, dx, c.physics);
-    apply_monitor(p, c.physics);
-    apply_two_phase_eos(p, rho_heavy, c.physics);
-    apply_surface_tension(p, c.physics);
+    const CommonParameters common = CommonParameters::read(p);
+    c.physics = common.physics(dx, rho_heavy);
     c.physics.gravity = Vec2{{0.0, -g}};
     c.physics.phases[heavy].kinematic_viscosity = p.real("viscosity_heavy") / c.physics.phases[heavy].eos.rho0();
     c.physics.phases[light].kinematic_viscosity = p.real("viscosity_light") / c.physics.phases[light].eos.rho0();
@@ -217,7 +204,7 @@ class HysingBubble final : public Scene {
     // centre, which the incompressible benchmark has at t = 0. The heavy column's
     // gradient inside the bubble would accelerate the light fluid by
     // (rho_1/rho_2) g at once, an acoustic transient (1000 g in case 2).
-    HydrostaticColumn column({{0.0, height, c.physics.phases[heavy].eos}}, g, p.real("background_pressure"));
+    HydrostaticColumn column({{0.0, height, c.physics.phases[heavy].eos}}, g, common.background_pressure);
     const double p_bubble_centre = column.pressure(centre_y) + c.physics.surface_tension / radius;
     const double rho_light = c.physics.phases[light].eos.rho0();
     const double r_bubble = bubble_selection_radius(dx);
@@ -230,7 +217,7 @@ class HysingBubble final : public Scene {
     });
 
     built.time_unit = 1.0;
-    built.t_end_star = p.real("t_end");
+    built.output = common.output;
     built.probes = std::make_unique<HysingProbes>(dx, test_case, benchmark);
     apply_wall_model(p, c);
     return built;

@@ -1,7 +1,6 @@
 #pragma once
 // A case: everything the solver needs to run, as a scene builds it.
 
-#include <memory>
 #include <vector>
 
 #include "sph/boundaries.hpp"
@@ -19,7 +18,6 @@ struct Case {
   PhysicsConfig<D> physics;
   Boundaries<D> boundaries;
   WallParticles<D> walls;  // dummy walls (fixed particles); empty: mirror walls only
-  std::vector<std::shared_ptr<ExtraForce<D>>> extra_forces;
 };
 
 }  // namespace sph

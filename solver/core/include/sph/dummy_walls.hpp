@@ -126,6 +126,5 @@ class DummyWalls {
 };
 
 extern template class DummyWalls<2>;
-extern template class DummyWalls<3>;
 
 }  // namespace sph

@@ -102,6 +102,12 @@ class DummyWalls {
   // Writes every copy's pressure, density and velocity (fluid pressure and mirror
   // particles must be current).
   void update(Particles<D>& p, const std::vector<Eos>& eos, RatePart part) const;
+  // A wall particle's number density is fixed by its lattice: sigma_w = 1 / V_w.
+  void number_density(std::vector<double>& sigma) const {
+    const std::size_t n = walls_.size();
+    for (std::size_t k = 0; k < phases_; ++k)
+      for (std::size_t w = 0; w < n; ++w) sigma[begin_ + k * n + w] = 1.0 / walls_.volume[w];
+  }
   bool no_slip() const { return no_slip_; }
   // Fluid particles beyond a wall surface (those near a wall at the last rebuild).
   WallCrossing crossings(const Particles<D>& p, double limit) const;

@@ -27,6 +27,7 @@ COMMANDS = {
     "interfacial-wave": ("studies.interfacial_wave", "wave frequency against linear theory"),
     "rayleigh-taylor": ("studies.rayleigh_taylor", "Rayleigh-Taylor benchmark: snapshots, finger tips"),
     "surface-tension": ("studies.surface_tension", "numerical surface tension per formulation; physical models"),
+    "dam-break": ("studies.dam_break", "dam break with and without air: wall pressures, front vs the data"),
     "viscosity": ("studies.viscosity", "Hysing et al. 2009 benchmark; Reynolds sweep of the rising bubble"),
     "operators-plot": ("studies.operators_plot", "operator errors against h, from `sph verify --case operators`"),
 }

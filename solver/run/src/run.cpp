@@ -292,6 +292,12 @@ nlohmann::json run_scene(const Scene& scene, const ParameterSet& parameters,
       {"time_step_limits", {{"acoustic", limits[0]}, {"force", limits[1]}, {"viscous", limits[2]}}},
       {"metrics", metrics},
   };
+  if (solver->dummy_walls().active()) {
+    // Fluid particles found beyond a dummy wall's surface, summed over steps (0: no penetration).
+    summary["wall_particles"] = solver->dummy_walls().copies();
+    summary["wall_crossings"] = solver->wall_crossings();
+    summary["deepest_wall_crossing_dx"] = solver->deepest_wall_crossing();
+  }
   if (solver->instability())
     summary["unstable_at_t_star"] = solver->instability()->time / time_unit;
   if (options.write_files) write_file_atomically(out / "summary.json", summary.dump(2) + "\n");

@@ -46,7 +46,7 @@ std::optional<double> as_number(const ParamValue& v) {
 }
 
 void check_number(const ParamSpec& s, double x, const std::string& shown) {
-  const bool ok = (std::isfinite(x) || (s.allow_infinity && std::isinf(x) && x > 0)) &&
+  const bool ok = (std::isfinite(x) || (s.allow_infinity && std::isinf(x))) &&
                   (!s.min || (s.min_inclusive ? x >= *s.min : x > *s.min)) &&
                   (!s.max || (s.max_inclusive ? x <= *s.max : x < *s.max));
   if (!ok) throw InputError(fmt::format("{}: expected {}, got {}", s.key, s.expected(), shown));

@@ -34,18 +34,31 @@ long peak_rss_kib() {
   return 0;
 }
 
-std::string measure(int particles, int threads, const BenchOptions& o) {
-  const Scene* scene = find_scene("hydrostatic");
-  // An even resolution, so the two layers hold whole rows.
-  const int resolution = 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
+// The scene and its resolved parameters of one measurement (InputError on bad input).
+ParameterSet bench_case(int particles, const BenchOptions& o, const Scene*& scene) {
+  std::vector<std::string> sets;
+  if (o.scene.empty()) {
+    scene = find_scene("hydrostatic");
+    // An even resolution, so the two layers hold whole rows.
+    const int resolution = 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
+    sets = {fmt::format("resolution={}", resolution), std::string("formulation=") + o.formulation,
+            std::string("density_ratio=0.5"), std::string("artificial_viscosity_alpha=0.02")};
+  } else {
+    scene = find_scene(o.scene);
+    if (!scene) throw InputError(fmt::format("--scene: unknown scene '{}'", o.scene));
+    sets = o.sets;
+  }
   std::map<std::string, RawValue> input;
-  for (const std::string& a :
-       {fmt::format("resolution={}", resolution), std::string("formulation=") + o.formulation,
-        std::string("density_ratio=0.5"), std::string("artificial_viscosity_alpha=0.02")}) {
+  for (const std::string& a : sets) {
     auto [k, v] = parse_override(a);
     input[k] = v;
   }
-  const ParameterSet p = resolve_scene_input(*scene, input);
+  return resolve_scene_input(*scene, input);
+}
+
+std::string measure(int particles, int threads, const BenchOptions& o) {
+  const Scene* scene = nullptr;
+  const ParameterSet p = bench_case(particles, o, scene);
   omp_set_num_threads(threads);
   const long rss_before = peak_rss_kib();
   BuiltScene built = scene->build(p);
@@ -75,14 +88,27 @@ std::string measure(int particles, int threads, const BenchOptions& o) {
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
-  fmt::print("hydrostatic scene, {} formulation, kernel wendland_c2, h/dx 1.5, verlet "
-             "(1 right-hand side/step: a momentum and a continuity pass), artificial viscosity and "
-             "gravity on; fastest of {} repeats of {} steps\n",
-             o.formulation, o.repeats, o.steps);
+  if (o.scene.empty()) {
+    fmt::print("hydrostatic scene, {} formulation, kernel wendland_c2, h/dx 1.5, verlet "
+               "(1 right-hand side/step: a momentum and a continuity pass), artificial viscosity and "
+               "gravity on; fastest of {} repeats of {} steps\n",
+               o.formulation, o.repeats, o.steps);
+  } else {
+    // Bad input is caught here, before any child runs; the scene's own case, one line each.
+    const Scene* scene = nullptr;
+    bench_case(0, o, scene);
+    std::string sets;
+    for (const std::string& a : o.sets) sets += " " + a;
+    fmt::print("scene {}{}{}; every step as `sph run` takes it (its walls, probes off); fastest of {} "
+               "repeats of {} steps\n",
+               o.scene, sets.empty() ? "" : ", --set", sets, o.repeats, o.steps);
+  }
+  std::vector<int> counts = o.particle_counts;
+  if (!o.scene.empty()) counts = {0};  // the scene's resolution decides
   fmt::print("{:>9} {:>7} {:>6} {:>9} {:>14} {:>14} {:>10} {:>10}\n", "particles", "threads",
              "steps", "wall_s", "particle-st/s", "pairs/s", "neighbours", "bytes/part");
   std::fflush(stdout);
-  for (int particles : o.particle_counts)
+  for (int particles : counts)
     for (int threads : o.thread_counts) {
       int fd[2];
       if (pipe(fd) != 0) return 1;

@@ -10,6 +10,10 @@ struct BenchOptions {
   int steps = 100;
   int repeats = 3;
   std::string formulation = "colagrossi_landrini";
+  // A scene's own case instead (its defaults and `sets`, key=value): the particle
+  // count is the scene's, --particles is not used.
+  std::string scene;
+  std::vector<std::string> sets;
 };
 
 // Prints one line per (particle count, thread count); returns the exit code.

@@ -143,6 +143,9 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_options.steps, "time steps per measurement")->capture_default_str();
   bench->add_option("--repeats", bench_options.repeats, "measurements per configuration (the fastest is shown)")->capture_default_str();
   bench->add_option("--formulation", bench_options.formulation, "formulation")->capture_default_str();
+  bench->add_option("--scene", bench_options.scene,
+                    "time this scene's own case (its defaults and --set) instead of the hydrostatic one");
+  bench->add_option("--set", bench_options.sets, "with --scene: override a parameter, key=value");
 
   try {
     app.parse(argc, argv);

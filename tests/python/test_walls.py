@@ -15,7 +15,7 @@ def test_dummy_walls_hold_a_two_phase_column_at_rest(sph, tmp_path):
     out = tmp_path / "h"
     sph("run", "--scene", "hydrostatic", "--set", "wall_model=dummy", "--set", "density_ratio=0.001",
         "--set", "resolution=16", "--set", "t_end=1", "--set", "output.frame_interval=0",
-        "--out", out, "--quiet")
+        "--threads", 1, "--out", out, "--quiet")
     s = summary(out)
     assert s["status"] == "completed", s["reason"]
     assert s["wall_particles"] > 0
@@ -31,12 +31,77 @@ def test_dummy_walls_hold_a_two_phase_column_at_rest(sph, tmp_path):
 
 
 @pytest.mark.parametrize("key,value,message", [
-    ("obstacle", "[2.5, 0.2, 3.0, 0.2, 3.0, 0.6]", "obstacle: the polygon does not close"),
-    ("open_wall", "[1.0, 0.5, 0.5, 0.5]", "open_wall:"),
+    ("obstacle", "[2.5, 0.2, 3.0, 0.2, 3.0, 0.6, 2.6, 0.6]", "obstacle: the polygon does not close"),
+    ("obstacle", "[2.5, 0.2, 3.0, 0.2, 3.0, 0.6]", "obstacle: expected a closed polygon"),
+    ("obstacle", "[2.5, 0.2, 3.0, 0.6, 3.0, 0.2, 2.5, 0.6, 2.5, 0.2]", "obstacle:"),  # a bow tie
+    ("open_wall", "[1.0, 0.5, 0.5]", "open_wall:"),
 ])
 def test_bad_wall_geometry_exits_2_naming_the_key(sph, tmp_path, key, value, message):
     proc = sph("run", "--scene", "dam_break", "--set", f"{key}={value}", "--set", "resolution=10",
-               "--set", "t_end=0.01", "--out", tmp_path / "bad", "--quiet", check=False)
+               "--set", "t_end=0.01", "--threads", 1, "--out", tmp_path / "bad", "--quiet", check=False)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], proc.stderr
+
+
+@pytest.mark.xfail(strict=True, reason="finding: at the contact line eq. 27 sums both phases, so a wall "
+                   "particle just above the interface extrapolates the water's hydrostatic gradient and "
+                   "underestimates the air's pressure; the air there moves (max speed 0.074 against 0.004 "
+                   "with mirror walls, H/dx = 16, t = 1)")
+def test_dummy_walls_spurious_speed_at_the_contact_line(sph, tmp_path):
+    out = tmp_path / "h"
+    sph("run", "--scene", "hydrostatic", "--set", "wall_model=dummy", "--set", "density_ratio=0.001",
+        "--set", "resolution=16", "--set", "t_end=1", "--set", "output.frame_interval=0",
+        "--threads", 1, "--out", out, "--quiet")
+    # The bound of test_hydrostatic.py with mirror walls: 3 x the acoustic response 0.004 sqrt(gH)
+    # to the interface's smoothing imbalance (mirror walls: 0.0042 at this time).
+    assert summary(out)["metrics"]["max_speed"] <= 0.012
+
+
+def test_bench_times_a_scene_as_run_takes_it(sph):
+    # The single-phase dam break at H/dx = 10: a 20 x 10 column.
+    proc = sph("bench", "--scene", "dam_break", "--set", "light_phase=none", "--set", "resolution=10",
+               "--threads", 1, "--steps", 2, "--repeats", 1)
+    rows = [line.split() for line in proc.stdout.splitlines()[2:]]
+    assert len(rows) == 1 and rows[0][0] == "200" and "unstable" not in proc.stdout
+    assert sph("bench", "--scene", "nope", check=False).returncode == 2
+
+
+def _interpolated(name, T):
+    """Z at T from a Martin & Moyce file (verification/references/data; '#' lines: provenance)."""
+    import numpy as np
+
+    from studies.viscosity import read_reference_csv, reference_dir
+    rows = read_reference_csv(reference_dir() / name)
+    t, z = (np.array([r[k] for r in rows]) for k in rows[0])
+    return float(np.interp(T, t, z))
+
+
+@pytest.fixture(scope="module")
+def front_run(sph, tmp_path_factory):
+    # Martin & Moyce's n^2 = 2 column: a = 0.5 H wide, H high; T = t sqrt(2g/a) = 2 t_star, Z = x/a.
+    out = tmp_path_factory.mktemp("front") / "f"
+    sph("run", "--scene", "dam_break", "--set", "light_phase=none", "--set", "column_width=0.5",
+        "--set", "resolution=20", "--set", "t_end=2.1", "--set", "output.frame_interval=0",
+        "--threads", 1, "--out", out, "--quiet")
+    s = summary(out)
+    assert s["status"] == "completed", s["reason"]
+    assert s["wall_crossings"] == 0
+    return s["metrics"]
+
+
+def test_dam_break_front_below_the_shallow_water_bound(front_run):
+    # Ritter's dam-break front (shallow water, no friction) moves at 2 sqrt(g h0), h0 = 2a the
+    # column height: Z <= 1 + 2 sqrt(2 g a) t / a = 1 + 2 T. No real front outruns it.
+    for t_star in (1, 2):
+        assert front_run[f"front_t{t_star}"] / 0.5 <= 1 + 2 * (2 * t_star)
+
+
+@pytest.mark.xfail(strict=True, reason="finding: the SPH front leads Martin & Moyce's fronts by 5-12% "
+                   "(H/dx = 20-80, docs/verification/dam_break.md), as Koshizuka & Oka's MPS front does")
+def test_dam_break_front_within_the_experiments(front_run):
+    # Tolerance: the spread of the two Martin & Moyce experiments (a = 1.125, 2.25 in) at T.
+    for t_star in (1, 2):
+        T = 2 * t_star
+        z = [_interpolated(f"dambreak_martin_moyce_1952_a{a}in.csv", T) for a in ("1.125", "2.25")]
+        assert min(z) <= front_run[f"front_t{t_star}"] / 0.5 <= max(z)

@@ -6,7 +6,7 @@ the front against Martin & Moyce 1952, with air and without.
 
 Spec `impact` (studies/specs/dam_break/impact.toml): the 2H x H column in the
 5.366H x 2H tank with light_phase = none and air. Writes into <out>/impact/:
-  snapshots_n<N>.png   water dark, air pale, at t* = 1, 2, 3, 5, 6, 7 (both runs);
+  snapshots_n<N>.png   water dark, air pale, at t* = 1, 2, 2.5, 3, 3.5 (both runs);
   pressure_n<N>.png    p/(rho g H) at Buchner's P1 and Lobovsky's sensors 1, 3, 4
                        against the data (time t sqrt(g/H), see the files' headers);
   front_n<N>.png       front and column height against time;
@@ -21,7 +21,7 @@ from .sweep import Context, main as sweep_main, row, show
 from .viscosity import read_reference_csv, reference_dir
 
 STUDY = "dam-break"
-SNAPSHOT_TIMES = [1.0, 2.0, 3.0, 5.0, 6.0, 7.0]
+SNAPSHOT_TIMES = [1.0, 2.0, 2.5, 3.0, 3.5]
 SENSORS = [("p_buchner_1", "dambreak_buchner_2002_pressure_P1.csv", "Buchner 2002 P1, y = 0.2 H"),
            ("p_lobovsky_1", "dambreak_lobovsky_2014_p1.csv", "Lobovsky 2014 sensor 1, y = 0.01 H"),
            ("p_lobovsky_3", "dambreak_lobovsky_2014_p3.csv", "Lobovsky 2014 sensor 3, y = 0.1 H"),
@@ -50,10 +50,11 @@ def impact(ctx: Context) -> None:
     phases = [p for p in ("none", "air") if ctx.find(light_phase=p)]
     colours = {"none": "#1f77b4", "air": "#d62728"}
     for n in resolutions:
-        runs = {p: ctx.one(light_phase=p, resolution=n) for p in phases}
-        fig, axes = plt.subplots(len(SNAPSHOT_TIMES), len(phases), squeeze=False,
-                                 figsize=(4.2 * len(phases), 1.9 * len(SNAPSHOT_TIMES)))
-        for col, p in enumerate(phases):
+        runs = {p: ctx.one(light_phase=p, resolution=n) for p in phases
+                if ctx.find(light_phase=p, resolution=n)}
+        fig, axes = plt.subplots(len(SNAPSHOT_TIMES), len(runs), squeeze=False,
+                                 figsize=(4.2 * len(runs), 1.9 * len(SNAPSHOT_TIMES)))
+        for col, p in enumerate(runs):
             res = runs[p]
             for row_index, t_star in enumerate(SNAPSHOT_TIMES):
                 ax = axes[row_index][col]
@@ -72,7 +73,7 @@ def impact(ctx: Context) -> None:
                 d = res.diagnostics()
                 ax.plot(d["t_star"], d[probe], "-", lw=0.8, color=colours[p],
                         label=f"SPH, light_phase = {p}")
-            ax.set_xlim(0, 7)
+            ax.set_xlim(0, max(3.5, max(float(res.diagnostics()["t_star"][-1]) for res in runs.values())))
             ax.set_xlabel("t sqrt(g/H)")
             ax.set_ylabel("p / (rho g H)")
             ax.set_title(label, fontsize=9)

@@ -105,3 +105,18 @@ def test_dam_break_front_within_the_experiments(front_run):
         T = 2 * t_star
         z = [_interpolated(f"dambreak_martin_moyce_1952_a{a}in.csv", T) for a in ("1.125", "2.25")]
         assert min(z) <= front_run[f"front_t{t_star}"] / 0.5 <= max(z)
+
+
+def test_rayleigh_taylor_with_no_slip_dummy_walls_completes_a_short_run(sph, tmp_path):
+    out = tmp_path / "rt"
+    sph("run", "--scene", "rayleigh_taylor", "--set", "wall_model=dummy", "--set", "resolution=20",
+        "--set", "t_end=1", "--set", "output.frame_interval=0", "--threads", 1, "--out", out, "--quiet")
+    s = summary(out)
+    assert s["status"] == "completed", s["reason"]
+    assert s["wall_crossings"] == 0
+    # Tips at t = 1 against the mirror-wall runs at 1/dx = 60 (rayleigh_taylor.md: 1.219, 0.779).
+    # Their 40 -> 60 change is 0.006; at first order the error at 40 is 0.006 / (1 - 40/60) = 0.018,
+    # so at 20 about 0.036.
+    m = s["metrics"]
+    assert abs(m["y_bubble_t1"] - 1.219) <= 0.036
+    assert abs(m["y_spike_t1"] - 0.779) <= 0.036

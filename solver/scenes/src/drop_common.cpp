@@ -1,4 +1,5 @@
 #include "drop_common.hpp"
+#include "walls.hpp"
 
 #include <fmt/format.h>
 
@@ -180,6 +181,7 @@ ParameterSchema drop_schema(const DropDefaults& d) {
         return pb;
       }},
       SurfaceTensionDeclaration{});
+  declare_wall_model(s);
   return s;
 }
 
@@ -239,6 +241,7 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
   built.probes = std::make_unique<DropProbes>(
       g, c.boundaries,
       ColourField(c.physics.kernel, c.physics.h, domain, side == SideKind::Periodic), sigma, far);
+  apply_wall_model(p, c);
   return built;
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/phase_contour.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/references/hysing2009.hpp"
@@ -172,6 +173,7 @@ class HysingBubble final : public Scene {
                      .heavy_speed = [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * height); }},
                     SurfaceTensionDeclaration{"24.5 (case 1), 1.96 (case 2)",
                                               [](const ParameterSet& p) { return chosen(p).surface_tension; }});
+    declare_wall_model(s);
     return s;
   }
 
@@ -217,6 +219,7 @@ class HysingBubble final : public Scene {
     built.time_unit = 1.0;
     built.output = common.output;
     built.probes = std::make_unique<HysingProbes>(dx, test_case, benchmark);
+    apply_wall_model(p, c);
     return built;
   }
 };

@@ -26,6 +26,7 @@
 #include "common.hpp"
 #include "sph/energy.hpp"
 #include "sph/measures/colour_field.hpp"
+#include "walls.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
 
@@ -168,6 +169,7 @@ class RayleighTaylor final : public Scene {
                                             "the free-fall speed sqrt(2 A g H) ~ 1 of the fingers",
                         .heavy_speed = [](const ParameterSet&) { return 10.0 * std::sqrt(g * height); },
                         .gamma_light = 7.0});
+    declare_wall_model(s);
     return s;
   }
 
@@ -208,6 +210,7 @@ class RayleighTaylor final : public Scene {
     domain.hi = Vec2{{width, height}};
     built.probes = std::make_unique<RayleighTaylorProbes>(
         ColourField(c.physics.kernel, c.physics.h, domain, sides == SideKind::Periodic));
+    apply_wall_model(p, c);
     return built;
   }
 };

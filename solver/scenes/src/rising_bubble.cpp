@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/interface_measures.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
@@ -192,6 +193,7 @@ class RisingBubble final : public Scene {
                         .heavy_speed = [](const ParameterSet& p) {
                           return std::sqrt(800.0 * p.real("g") * p.real("bubble_radius"));
                         }});
+    declare_wall_model(s);
     return s;
   }
 
@@ -257,6 +259,8 @@ class RisingBubble final : public Scene {
     built.time_unit = std::sqrt(geo.R / g);
     built.output = common.output;
     built.probes = std::make_unique<BubbleProbes>(geo, c.boundaries);
+    // The axis of a half bubble is a symmetry plane: it stays a mirror wall.
+    apply_wall_model(p, c, {{{geo.symmetric, false}, {false, false}}});
     return built;
   }
 };

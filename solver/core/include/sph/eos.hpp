@@ -7,8 +7,12 @@
 //          = B/(rho0 (gamma-1)) [(rho/rho0)^(gamma-1) - 1] + (p_background - B)(1/rho0 - 1/rho)
 //   (gamma = 1: the first term is B/rho0 ln(rho/rho0)),
 // so that d e/dt = (p/rho^2) d rho/dt: the work of the pressure on the particle.
+// Optionally bounded below (`with_pressure_floor`): a liquid with a free surface
+// and nothing outside takes no tension (p >= 0); unbounded by default.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sph {
 
@@ -31,7 +35,15 @@ class Eos {
   double B() const { return B_; }
   double background_pressure() const { return p_background_; }
 
-  double pressure(double rho) const { return B_ * (power(rho * inv_rho0_) - 1.0) + p_background_; }
+  double pressure(double rho) const {
+    return std::max(B_ * (power(rho * inv_rho0_) - 1.0) + p_background_, p_floor_);
+  }
+  double pressure_floor() const { return p_floor_; }
+  Eos with_pressure_floor(double p_min) const {
+    Eos e = *this;
+    e.p_floor_ = p_min;
+    return e;
+  }
 
   // Inverse of eq. 2; clamps at the cavitation limit p = p_background - B (rho -> 0).
   double density(double p) const {
@@ -69,6 +81,7 @@ class Eos {
   }
 
   double rho0_ = 1.0, c0_ = 1.0, gamma_ = 7.0, B_ = 1.0 / 7.0, p_background_ = 0.0;
+  double p_floor_ = -std::numeric_limits<double>::infinity();
   double inv_rho0_ = 1.0;
   bool gamma_is_seven_ = true, gamma_is_one_ = false;
 };

@@ -193,6 +193,13 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
     }
     g[p.fluid_count + k] = ghosts.mirror_vector(k, g[s] - h) + h;
   }
+  // Dummy wall particles (after the images): their state is the hydrostatic extrapolation
+  // of Adami's eq. 27 (fixed walls), so their gradient is its hydrostatic part rho g / c^2.
+  if (!hydrostatic) return;
+  for (std::size_t j = p.fluid_count + ghosts.images(); j < p.size(); ++j) {
+    const double c = state.eos_[p.phase[j]].sound_speed(p.density[j]);
+    g[j] = (p.density[j] / (c * c)) * state.gravity_;
+  }
 }
 
 // The loop over the neighbours of every fluid particle, for the part (Momentum,

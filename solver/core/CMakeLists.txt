@@ -40,6 +40,8 @@ add_library(sph_core
   src/integrators.cpp
   src/solver.cpp
   src/surface_tension.cpp
+  src/dummy_walls.cpp
+  src/wall_geometry.cpp
 )
 target_include_directories(sph_core PUBLIC include)
 target_link_libraries(sph_core

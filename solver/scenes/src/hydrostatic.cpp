@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/scene.hpp"
 
@@ -104,6 +105,7 @@ class Hydrostatic final : public Scene {
     declare_physics(s, {.density_ratio = 0.5,
                         .heavy_speed_rule = "10 sqrt(g H): density varies by about 1%",
                         .heavy_speed = [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * total_height(p)); }});
+    declare_wall_model(s);
     return s;
   }
 
@@ -139,6 +141,7 @@ class Hydrostatic final : public Scene {
     built.time_unit = std::sqrt(H / g);
     built.output = common.output;
     built.probes = std::make_unique<HydrostaticProbes>(column, W, H, dx, g, rho_heavy);
+    apply_wall_model(p, c);
     return built;
   }
 };

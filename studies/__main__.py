@@ -28,6 +28,7 @@ COMMANDS = {
     "rayleigh-taylor": ("studies.rayleigh_taylor", "Rayleigh-Taylor benchmark: snapshots, finger tips"),
     "surface-tension": ("studies.surface_tension", "numerical surface tension per formulation; physical models"),
     "viscosity": ("studies.viscosity", "Hysing et al. 2009 benchmark; Reynolds sweep of the rising bubble"),
+    "compare": ("studies.compare", "every formulation x every case: verdict, error, cost"),
     "operators-plot": ("studies.operators_plot", "operator errors against h, from `sph verify --case operators`"),
 }
 

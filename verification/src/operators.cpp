@@ -19,8 +19,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "sph/physics.hpp"
 #include "sph/constants.hpp"
+#include "sph/physics.hpp"
 #include "sph/rates.hpp"
 
 namespace sph::verification::operators {
@@ -126,7 +126,8 @@ std::string_view name(Operator o) {
   return "";
 }
 std::vector<std::string> paper_first(std::vector<std::string> names) {
-  std::stable_partition(names.begin(), names.end(), [](const std::string& n) { return n == "monaghan"; });
+  std::stable_partition(names.begin(), names.end(),
+                        [](const std::string& n) { return n == "monaghan"; });
   std::stable_partition(names.begin() + (names.front() == "monaghan"), names.end(),
                         [](const std::string& n) { return n == "colagrossi_landrini"; });
   return names;
@@ -255,8 +256,8 @@ namespace {
 // Regularisation of the solver's viscous terms, eta^2 = 0.01 h^2 (sph/constants.hpp).
 constexpr double eta2_over_h2 = viscous_regularisation;
 
-PhysicsConfig<2> operator_physics(const ParticleSet& set, Operator op, const std::string& formulation,
-                                  const Materials& materials) {
+PhysicsConfig<2> operator_physics(const ParticleSet& set, Operator op,
+                                  const std::string& formulation, const Materials& materials) {
   PhysicsConfig<2> c;
   c.formulation = formulation;
   c.kernel = set.spec().kernel;
@@ -319,7 +320,8 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
         const double c = 2.0 * volume_of[j] * std::abs(F) * r2 / (r2 + eta2);
         magnitude += c * (l1(ui - uj) + l1(ui) + l1(uj));
       } else {
-        // e.g. eq. 8 times rho_i: rho_i m_j (p_i/rho_i^2 + p_j/rho_j^2);  eq. 11: (p_i + p_j) m_j/rho_j
+        // e.g. eq. 8 times rho_i: rho_i m_j (p_i/rho_i^2 + p_j/rho_j^2);  eq. 11: (p_i + p_j)
+        // m_j/rho_j
         magnitude += weights.pressure_magnitude(pair) * grad_l1;
       }
     }
@@ -415,6 +417,17 @@ Estimate evaluate(ParticleSet& set, Operator op, Field field, const std::string&
   Rates<2> rates;
   forces->evaluate({p, set.neighbours(), nullptr, set.number_density().data()}, rates,
                    op == Operator::Divergence ? RatePart::Continuity : RatePart::Momentum);
+  if (op == Operator::Laplacian) {
+    // The viscous channel alone: a Riemann P* carries a dissipation Z beta (U_L - U_R) even at
+    // p = 0 (rezavand_riemann); the same loop without viscosity gives it (exactly 0 otherwise).
+    PhysicsConfig<2> inviscid = config;
+    for (auto& phase : inviscid.phases) phase.kinematic_viscosity = 0.0;
+    Rates<2> pressure_only;
+    make_pair_forces(inviscid)->evaluate(
+        {p, set.neighbours(), nullptr, set.number_density().data()}, pressure_only,
+        RatePart::Momentum);
+    for (std::size_t i = 0; i < n; ++i) rates.acceleration[i] -= pressure_only.acceleration[i];
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const double rho_i = p.density[i];
     switch (op) {
@@ -586,12 +599,13 @@ double integrate(double (*f)(double, void*), void* params, double upper) {
   return result;
 }
 
+// eta2: the viscous term's regularisation eta^2 / h^2 (0 for a term without one).
 template <class K>
-double continuum_relative_error_for(Operator op, double s) {
+double continuum_relative_error_for(Operator op, double s, double eta2 = eta2_over_h2) {
   // Units of h: W(q) = a_2 shape(q), (dW/dq)/q = a_2 shape'(q)/q, q = r/h, s = kappa h.
   struct Params {
-    double s;
-  } params{s};
+    double s, eta2;
+  } params{s, eta2};
   if (op == Operator::Laplacian) {
     // Morris operator on exp(i kappa.x), divided by its exact value -kappa^2:
     //   lambda = -(2 / s^2) 2 pi int F(q) q^2/(q^2 + eta^2) (1 - J0(s q)) q dq,
@@ -599,7 +613,7 @@ double continuum_relative_error_for(Operator op, double s) {
     auto f = [](double q, void* v) {
       const double sq = static_cast<Params*>(v)->s;
       const double F = K::template normalisation<2>() * K::shape_derivative_over_q(q);
-      const double regularised = q * q / (q * q + eta2_over_h2);
+      const double regularised = q * q / (q * q + static_cast<Params*>(v)->eta2);
       if (sq < 1e-4) return F * regularised * q * q * q;
       return F * regularised * (1.0 - gsl_sf_bessel_J0(sq * q)) * q;
     };
@@ -617,11 +631,11 @@ double continuum_relative_error_for(Operator op, double s) {
 }
 
 template <class K>
-double lattice_relative_error_for(Operator op, double h_over_dx) {
+double lattice_relative_error_for(Operator op, double h_over_dx, double eta2_h2 = eta2_over_h2) {
   // Unit spacing, target at the origin, every lattice point within the support.
   const KernelEvaluator<K, 2> kernel(h_over_dx);
   const int n = static_cast<int>(std::ceil(kernel.support())) + 1;
-  const double eta2 = eta2_over_h2 * h_over_dx * h_over_dx;
+  const double eta2 = eta2_h2 * h_over_dx * h_over_dx;
   double first = 0.0, second = 0.0;
   for (int j = -n; j <= n; ++j)
     for (int i = -n; i <= n; ++i) {
@@ -632,8 +646,33 @@ double lattice_relative_error_for(Operator op, double h_over_dx) {
       second -= 2.0 * F * r2 / (r2 + eta2) * i * i;  // Morris Laplacian of f = x^2 (exact: 2)
     }
   if (op == Operator::Laplacian)
-    return second / 2.0 - 1.0 - continuum_relative_error_for<K>(op, 0.0);
+    return second / 2.0 - 1.0 - continuum_relative_error_for<K>(op, 0.0, eta2_h2);
   return first - 1.0;
+}
+
+// dx^2 sum_j W_ij on the unit lattice: the number density sigma dx^2 of a regular set.
+template <class K>
+double lattice_number_density(double h_over_dx) {
+  const KernelEvaluator<K, 2> kernel(h_over_dx);
+  const int n = static_cast<int>(std::ceil(kernel.support())) + 1;
+  double sum = 0.0;
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      const double r2 = double(i) * i + double(j) * j;
+      if (r2 < kernel.support2()) sum += kernel.value(std::sqrt(r2));
+    }
+  return sum;
+}
+
+// Hu & Adams' inter-particle-averaged viscosity on the regular lattice (terms/viscosity.hpp):
+// the Morris sum without eta, with V = 1/sigma = dx^2/S in place of dx^2, S = sigma dx^2.
+// e_i = (rho_i/mu) a_i = (rho_i/m_i) (2/sigma^2) sum_j F u_ij: rho_i/m_i = sigma for a density
+// by summation (hu_adams: the Morris sum over S), 1/dx^2 otherwise (grenier: over S^2).
+template <class K>
+double inter_particle_laplacian_error_for(double kappa_h, double h_over_dx, int power) {
+  const double morris = lattice_relative_error_for<K>(Operator::Laplacian, h_over_dx, 0.0) +
+                        continuum_relative_error_for<K>(Operator::Laplacian, kappa_h, 0.0);
+  return (1.0 + morris) / std::pow(lattice_number_density<K>(h_over_dx), power) - 1.0;
 }
 
 }  // namespace
@@ -651,6 +690,13 @@ double lattice_relative_error(Operator op, KernelKind kernel, double h_over_dx) 
 double model_relative_error(Operator op, KernelKind kernel, double kappa_h, double h_over_dx) {
   return lattice_relative_error(op, kernel, h_over_dx) +
          continuum_relative_error(op, kernel, kappa_h);
+}
+
+double inter_particle_laplacian_error(KernelKind kernel, double kappa_h, double h_over_dx,
+                                      int power) {
+  return with_kernel(kernel, [&](auto k) {
+    return inter_particle_laplacian_error_for<decltype(k)>(kappa_h, h_over_dx, power);
+  });
 }
 
 double predicted_order(Operator op, KernelKind kernel, double kappa, const std::vector<double>& h,
@@ -687,6 +733,35 @@ double predicted_for(const std::string& path, double perturbation, Region region
     const bool p_dominates = op == Operator::PressureGradientBackground || field == Field::Constant;
     if (pressure) return p_dominates && perturbation == 0.0 ? -1.0 : none;
     return field == Field::Constant ? none : 0.0;
+  }
+  const bool interface = region == Region::Interface;
+  // Rezavand et al.: across the jump the Riemann states weight each side by the other side's
+  // impedance Z = rho c, P* = (Z_i p_j + Z_j p_i)/(Z_i + Z_j) in place of (p_i + p_j)/2 and U*
+  // alike. The difference, (Z_i - Z_j)/(Z_i + Z_j) (p_j - p_i) = O(h |grad p|), times
+  // sum_other V |grad W| = O(1/h): an O(|grad f|) error, order 0, where the impedances differ
+  // (ratio != 1: c0 = 1 in both phases here); constant fields stay exact.
+  // (The plain gradient is the eq.-10 sum of every formulation, not the solver's: unaffected.)
+  if (interface && formulation == "rezavand_riemann" && ratio != 1.0 &&
+      (op == Operator::Divergence || pressure))
+    return field == Field::Constant ? none : 0.0;
+  // Grenier et al.'s interface term, eps sum_other (|p_i| V_i^2 + |p_j| V_j^2) grad W / m_i
+  // ~ eps |p| / h at every ratio: order -1 where |p| dominates its consistent error (background
+  // pressure, constant field; regular lattice as for Monaghan), no single number otherwise.
+  if (interface && formulation == "grenier" && pressure) {
+    const bool p_dominates = op == Operator::PressureGradientBackground || field == Field::Constant;
+    return p_dominates && perturbation == 0.0 ? -1.0 : none;
+  }
+  // The inter-particle-averaged viscosity (no eta, volumes 1/sigma): its own lattice model.
+  const int sigma_power = formulation == "hu_adams" ? 1 : formulation == "grenier" ? 2 : 0;
+  if (perturbation == 0.0 && op == Operator::Laplacian && sigma_power > 0) {
+    if (field == Field::Constant || field == Field::Linear) return none;
+    const double kappa =
+        field == Field::Trigonometric ? std::sqrt(2.0) * trigonometric_wavenumber() : 0.0;
+    std::vector<double> e, zero(h.size(), 0.0);
+    for (std::size_t k = 0; k < h.size(); ++k)
+      e.push_back(std::abs(
+          inter_particle_laplacian_error(kernel, kappa * h[k], h_over_dx[k], sigma_power)));
+    return fit_order(h, e, zero).order;
   }
   if (perturbation == 0.0) {
     // Regular lattice: odd moments vanish, so constant fields (every operator) and linear
@@ -768,8 +843,8 @@ std::string csv(const std::vector<ErrorRow>& rows) {
     s += fmt::format(
         "{},{},{:.10g},{:.10g},{:.6g},{},{},{},{},{},{},{},{},{:.6e},{:.6e},{:.3e},{:.6e}\n",
         r.refinement, r.level, r.dx, r.h, r.h / r.dx, r.perturbation, name(r.interface),
-        r.density_ratio, name(r.field), name(r.op), r.formulation, name(r.region),
-        r.norms.count, r.norms.l2, r.norms.max, r.norms.rounding, r.norms.exact_l2);
+        r.density_ratio, name(r.field), name(r.op), r.formulation, name(r.region), r.norms.count,
+        r.norms.l2, r.norms.max, r.norms.rounding, r.norms.exact_l2);
   return s;
 }
 
@@ -785,6 +860,5 @@ std::string orders_csv(const std::vector<OrderRow>& rows) {
                      o.l2.exact ? 1 : 0, o.predicted);
   return s;
 }
-
 
 }  // namespace sph::verification::operators

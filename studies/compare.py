@@ -34,7 +34,8 @@ METRICS = {
     "hydrostatic": ("pressure_error_l2", "exact hydrostatic pressure (L2 / rho_heavy g H)"),
     "interfacial_wave": ("omega_error_abs", "linear theory |omega/omega_theory - 1|"),
     "static_drop": ("laplace_error", "Laplace law |dp R / sigma - 1|"),
-    "hysing_bubble": ("y_centroid_t3_error", "MooNMD y_c(t = 3), Hysing et al. 2009 (relative)"),
+    "hysing_bubble": ("y_centroid_t3_error", "MooNMD y_c(t = 3) (or, t_end < 3, its largest rise "
+                      "velocity), Hysing et al. 2009, relative"),
     "rising_bubble": ("centroid_rise_vs_cl",
                       "no exact answer: |rise / rise_CL - 1| against colagrossi_landrini"),
     "rayleigh_taylor": ("finger_length_vs_cl",
@@ -53,8 +54,10 @@ def _raw_metric(scene: str, metrics: dict):
     if scene == "static_drop":
         jump, laplace = metrics.get("pressure_jump"), metrics.get("laplace_jump")
         return abs(jump / laplace - 1.0) if jump is not None and laplace else None
-    if scene == "hysing_bubble":
+    if scene == "hysing_bubble":  # y_c(3) needs t_end >= 3; a shorter run: the rise velocity
         e = metrics.get("y_centroid_t3_relative_error")
+        if e is None:
+            e = metrics.get("rise_velocity_max_relative_error")
         return abs(e) if e is not None else None
     if scene == "rising_bubble":
         return metrics.get("centroid_rise")
@@ -92,6 +95,8 @@ def cell_rows(ctx: sweep.Context) -> list[dict]:
         # A metric is read only from a run that reached its end: an unstable run's last
         # values describe the blow-up, not the case.
         row["_raw"] = _raw_metric(scene, r.metrics) if status == "completed" else None
+        if scene == "hysing_bubble" and r.metrics.get("y_centroid_t3_relative_error") is None:
+            row["error_metric"] = "rise_velocity_max_error"  # against MooNMD's, relative
         rows.append(row)
     raws = [row.pop("_raw") for row in rows]
     for row, raw in zip(rows, raws):

@@ -106,6 +106,8 @@ def cell_rows(ctx: sweep.Context) -> list[dict]:
             ref_raw = raws[rows.index(ref[0])] if ref else None
             raw = abs(raw / ref_raw - 1.0) if _finite(raw) and _finite(ref_raw) and ref_raw else None
         row["error"] = raw if _finite(raw) else ""
+        if row["status"] == "completed" and row["error"] == "":
+            row["reason"] = f"completed, but the scene measured no {row['error_metric']}"
     return rows
 
 
@@ -201,11 +203,36 @@ def main(argv=None) -> int:
     code = sweep.main(STUDY, __doc__, ANALYSES, argv)
     out = Path("results") / STUDY
     argv = list(sys.argv[1:] if argv is None else argv)
-    if "--out" in argv:
-        out = Path(argv[argv.index("--out") + 1])
+    for k, a in enumerate(argv[:-1]):  # the last --out, as argparse reads it
+        if a == "--out":
+            out = Path(argv[k + 1])
     rows = collect(out)
     if rows:
         columns = [c for c in COLUMNS if c != "run"]
         write_tables(rows, columns, out, "comparison")
-        print(f"tables: {out / 'comparison.md'}", file=sys.stderr)
+        matrix, matrix_columns = verdict_matrix(rows)
+        write_tables(matrix, matrix_columns, out, "comparison_matrix")
+        print(f"tables: {out / 'comparison.md'}, {out / 'comparison_matrix.md'}", file=sys.stderr)
     return code
+
+
+def verdict_matrix(rows: list[dict]) -> tuple[list[dict], list[str]]:
+    """One row per (case, point), one column per formulation: `error` if the run completed
+    (`-` where the scene measured none), else `unstable t*`; and the particles and the most
+    steps of a completed run, the cost of the point."""
+    formulations = list(dict.fromkeys(r["formulation"] for r in rows))
+    points: dict = {}
+    for r in rows:
+        key = (r["case"], *(r.get(k, "") for k in POINT_KEYS))
+        point = points.setdefault(key, {"case": r["case"], "metric": r["error_metric"],
+                                        **{k: r[k] for k in POINT_KEYS if k in r}})
+        e, t = r.get("error"), r.get("t_star_reached")
+        if r["status"] == "completed":
+            point[r["formulation"]] = f"{e:.3g}" if _finite(e) else "-"
+        else:
+            point[r["formulation"]] = f"{r['status']} {t:.2g}" if _finite(t) else r["status"]
+        if r["status"] == "completed" and _finite(r.get("steps")):  # the cost of the point
+            point["particles"] = r.get("particles")
+            point["steps"] = max(point.get("steps", 0), r["steps"])
+    columns = ["case", "metric", *POINT_KEYS, *formulations, "particles", "steps"]
+    return list(points.values()), columns

@@ -155,25 +155,37 @@ def verdict_heatmap(ctx: sweep.Context, rows: list[dict]) -> None:
 
 
 def work_precision(ctx: sweep.Context, rows: list[dict]) -> None:
+    """Error against particle-steps: one panel per point but the resolution (density ratio,
+    test case), one line per formulation through its resolutions."""
+    from matplotlib.ticker import NullFormatter
+
     from .plots import formulation_style, plt
 
     usable = [r for r in rows if _finite(r.get("error")) and r["error"] > 0
               and _finite(r.get("particle_steps"))]
     if not usable:
         return
-    fig, ax = plt.subplots(figsize=(6.0, 4.3))
-    for f in ctx.formulations:
-        style = formulation_style(f)
-        mine = sorted((r for r in usable if r["formulation"] == f),
-                      key=lambda r: r["particle_steps"])
-        if not mine:
-            continue
-        ax.loglog([r["particle_steps"] for r in mine], [r["error"] for r in mine],
-                  linestyle="none", marker=style.marker, color=style.colour, label=style.label)
-    ax.set_xlabel("particle-steps (particles x steps)")
-    ax.set_ylabel(METRICS[ctx.spec.scene][0])
-    ax.set_title(f"{ctx.spec.name}: {METRICS[ctx.spec.scene][1]}", fontsize=8)
-    ax.legend(fontsize=7)
+    panel_keys = [k for k in POINT_KEYS if k != "resolution"]
+    panels = list(dict.fromkeys(tuple(r.get(k) for k in panel_keys) for r in usable))
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.6 * len(panels) + 0.6, 3.8),
+                             squeeze=False)
+    for ax, panel in zip(axes[0], panels):
+        mine_panel = [r for r in usable if tuple(r.get(k) for k in panel_keys) == panel]
+        for f in ctx.formulations:
+            style = formulation_style(f)
+            mine = sorted((r for r in mine_panel if r["formulation"] == f),
+                          key=lambda r: r["particle_steps"])
+            if mine:
+                ax.loglog([r["particle_steps"] for r in mine], [r["error"] for r in mine],
+                          marker=style.marker, color=style.colour, label=style.label)
+        ax.set_title(", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}"
+                               for k, v in zip(panel_keys, panel) if v is not None), fontsize=8)
+        ax.set_xlabel("particle-steps")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    axes[0][0].set_ylabel(METRICS[ctx.spec.scene][0])
+    handles = {h.get_label(): h for ax in axes[0] for h in ax.get_lines()}
+    axes[0][0].legend(list(handles.values()), list(handles), fontsize=6)
+    fig.suptitle(f"{ctx.spec.name}: {METRICS[ctx.spec.scene][1]}", fontsize=8)
     fig.tight_layout()
     ctx.figure(fig, "work_precision.png", f"{ctx.spec.name}: error against particle-steps")
 

@@ -613,7 +613,8 @@ double continuum_relative_error_for(Operator op, double s, double eta2 = eta2_ov
     auto f = [](double q, void* v) {
       const double sq = static_cast<Params*>(v)->s;
       const double F = K::template normalisation<2>() * K::shape_derivative_over_q(q);
-      const double regularised = q * q / (q * q + static_cast<Params*>(v)->eta2);
+      const double eta2 = static_cast<Params*>(v)->eta2;
+      const double regularised = q > 0.0 ? q * q / (q * q + eta2) : (eta2 > 0.0 ? 0.0 : 1.0);
       if (sq < 1e-4) return F * regularised * q * q * q;
       return F * regularised * (1.0 - gsl_sf_bessel_J0(sq * q)) * q;
     };
@@ -643,7 +644,8 @@ double lattice_relative_error_for(Operator op, double h_over_dx, double eta2_h2 
       if (r2 >= kernel.support2()) continue;
       const double F = kernel.gradient_factor(std::sqrt(r2));
       first -= F * i * i;  // (grad f)_x for f = x: sum (x_j - x_i) (grad_i W)_x V_j
-      second -= 2.0 * F * r2 / (r2 + eta2) * i * i;  // Morris Laplacian of f = x^2 (exact: 2)
+      // Morris Laplacian of f = x^2 (exact: 2); the target itself adds 0 (i = 0), also at eta = 0
+      if (r2 > 0.0) second -= 2.0 * F * r2 / (r2 + eta2) * i * i;
     }
   if (op == Operator::Laplacian)
     return second / 2.0 - 1.0 - continuum_relative_error_for<K>(op, 0.0, eta2_h2);

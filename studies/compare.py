@@ -157,9 +157,7 @@ def verdict_heatmap(ctx: sweep.Context, rows: list[dict]) -> None:
 def work_precision(ctx: sweep.Context, rows: list[dict]) -> None:
     """Error against particle-steps: one panel per point but the resolution (density ratio,
     test case), one line per formulation through its resolutions."""
-    from matplotlib.ticker import NullFormatter
-
-    from .plots import formulation_style, plt
+    from .plots import formulation_style, label_log_axes, plt
 
     usable = [r for r in rows if _finite(r.get("error")) and r["error"] > 0
               and _finite(r.get("particle_steps"))]
@@ -181,7 +179,7 @@ def work_precision(ctx: sweep.Context, rows: list[dict]) -> None:
         ax.set_title(", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}"
                                for k, v in zip(panel_keys, panel) if v is not None), fontsize=8)
         ax.set_xlabel("particle-steps")
-        ax.xaxis.set_minor_formatter(NullFormatter())
+        label_log_axes(ax)
     axes[0][0].set_ylabel(METRICS[ctx.spec.scene][0])
     handles = {h.get_label(): h for ax in axes[0] for h in ax.get_lines()}
     axes[0][0].legend(list(handles.values()), list(handles), fontsize=6)

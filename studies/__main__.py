@@ -30,6 +30,7 @@ COMMANDS = {
     "viscosity": ("studies.viscosity", "Hysing et al. 2009 benchmark; Reynolds sweep of the rising bubble"),
     "compare": ("studies.compare", "every formulation x every case: verdict, error, cost"),
     "operators-plot": ("studies.operators_plot", "operator errors against h, from `sph verify --case operators`"),
+    "ablation": ("studies.ablation", "formulation x stabiliser set x density ratio: which claim needs which"),
 }
 
 

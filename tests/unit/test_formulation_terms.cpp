@@ -202,7 +202,7 @@ TEST_CASE("delta-SPH leaves a hydrostatic column at rest alone, walls and interf
   for (const std::string formulation : {"colagrossi_landrini", "rezavand_riemann"}) {
     auto rates_at_rest = [&](const char* delta) {
       std::map<std::string, RawValue> input;
-      for (const std::string a :
+      for (const std::string& a :
            {std::string("resolution=20"), std::string("density_ratio=0.5"),
             std::string("density_diffusion=") + delta, "formulation=" + formulation}) {
         auto [k, v] = parse_override(a);

@@ -101,9 +101,11 @@ InterfaceMeasures measure_interface(const Particles<2>& p, const Boundaries<2>& 
   if (x.empty()) return m;
 
   const CellGrid<2> grid = grid_for(x, boundaries, fit_radius);
-  double sum2 = 0.0;
-  std::size_t fitted = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sum2, fitted)
+  // Squared distances per particle, summed in index order below: a reduction
+  // across threads would make the sum depend on their number.
+  std::vector<double> distance2(x.size(), 0.0);
+  std::vector<char> fitted_at(x.size(), 0);
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < x.size(); ++i) {
     // Principal axis of the same-phase interface particles around i (i included).
     double n = 1.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
@@ -131,9 +133,16 @@ InterfaceMeasures measure_interface(const Particles<2>& p, const Boundaries<2>& 
     const double len = std::hypot(nx, ny);
     // Distance of i (at the origin of d, i.e. -mean relative to the centroid) to the line.
     const double distance = std::abs((-mx) * nx + (-my) * ny) / len;
-    sum2 += distance * distance;
-    ++fitted;
+    distance2[i] = distance * distance;
+    fitted_at[i] = 1;
   }
+  double sum2 = 0.0;
+  std::size_t fitted = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (fitted_at[i]) {
+      sum2 += distance2[i];
+      ++fitted;
+    }
   m.roughness = fitted ? std::sqrt(sum2 / fitted) / dx : 0.0;
   return m;
 }

@@ -33,8 +33,10 @@ if(SPH_NATIVE AND NOT SPH_SANITIZE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()
 if(SPH_SANITIZE)
-  target_compile_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(sph_warnings INTERFACE -fsanitize=address,undefined)
+  # No recovery: undefined behaviour fails the test that meets it.
+  target_compile_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                                -fno-omit-frame-pointer)
+  target_link_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
 add_subdirectory(solver)

@@ -7,7 +7,7 @@ PYTHON=/usr/bin/python3  # Debian's: sees python3-numpy & co (a pyenv python3 on
 PACKAGES=(
   g++ cmake ninja-build
   libeigen3-dev libfmt-dev libgsl-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev catch2
-  python3 python3-pytest python3-numpy python3-scipy python3-matplotlib python3-meshio
+  python3 python3-pytest python3-numpy python3-scipy python3-matplotlib python3-meshio python3-hypothesis
 )
 
 ensure_packages() {
@@ -28,6 +28,13 @@ build_release() {
   cd "$ROOT"
   cmake --preset release >/dev/null
   cmake --build --preset release -j "$(nproc)"
+}
+
+# AddressSanitizer + UBSan, the Wendland kernel's pair loops only (CMakePresets.json).
+build_asan() {
+  cd "$ROOT"
+  cmake --preset asan >/dev/null
+  cmake --build --preset asan -j "$(nproc)"
 }
 
 SPH="$ROOT/build/release/solver/app/sph"

@@ -1,13 +1,14 @@
 #include "sph/solver.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include <fmt/format.h>
-
 #include "sph/constants.hpp"
+#include "sph/formulations/formulation.hpp"
 
 namespace sph {
 namespace {
@@ -27,23 +28,85 @@ Box<D> grid_region(const Boundaries<D>& b, double radius) {
 }  // namespace
 
 template <int D>
+void Solver<D>::validate(const Case<D>& c) {
+  const PhysicsConfig<D>& cfg = c.physics;
+  if (!(cfg.h > 0.0) || !(cfg.dx > 0.0))
+    throw CaseError("h_over_dx", -1, "the smoothing length and the particle spacing must be > 0");
+  if (cfg.phases.empty()) throw CaseError("", -1, "at least one phase is needed");
+  if (cfg.phases.size() > max_phases)
+    throw CaseError("", -1, fmt::format("at most {} phases are supported", max_phases));
+  if (!find_formulation(cfg.formulation))
+    throw CaseError("formulation", -1, fmt::format("unknown '{}'", cfg.formulation));
+  if (!kernel_built(cfg.kernel))
+    throw CaseError("kernel", -1, kernel_not_built_message(kernel_name(cfg.kernel)));
+  try {
+    integrator(cfg.integrator);
+  } catch (const std::invalid_argument&) {
+    throw CaseError("integrator", -1, fmt::format("unknown '{}'", cfg.integrator));
+  }
+  if (cfg.surface_tension_on() && !cfg.cohesion() && !formulation(cfg.formulation).make_csf)
+    throw CaseError(
+        "surface_tension_model", -1,
+        fmt::format("csf has no form for formulation '{}' (use cohesion)", cfg.formulation));
+  if (!(cfg.neighbour_skin >= 0.0)) throw CaseError("", -1, "the neighbour skin must be >= 0");
+
+  const Particles<D>& p = c.particles;
+  if (p.fluid_count == 0) throw CaseError("resolution", -1, "the case has no particles");
+  if (p.fluid_count >= (std::size_t(1) << NeighbourList<D>::index_bits) / 2)
+    throw CaseError(
+        "resolution", -1,
+        fmt::format("{} particles: the neighbour list holds at most {} with their mirror particles",
+                    p.fluid_count, std::size_t(1) << NeighbourList<D>::index_bits));
+  for (PhaseId ph : p.phase)
+    if (ph >= cfg.phases.size()) throw CaseError("", -1, "a particle has an unknown phase");
+  for (const auto& tag : c.tags)
+    if (tag.values.size() != p.fluid_count)
+      throw CaseError("", -1, "tag '" + tag.name + "' has the wrong length");
+
+  // The domain must hold the neighbour search: two supports across a walled
+  // axis (the mirror layers of both walls), three cells across a periodic one.
+  const double radius = cfg.interaction_support() + cfg.neighbour_skin * cfg.h;
+  const Boundaries<D>& b = c.boundaries;
+  const char* axis_name = "xyz";
+  for (int a = 0; a < D; ++a) {
+    if ((b.side[a][0] == SideKind::Periodic) != (b.side[a][1] == SideKind::Periodic))
+      throw CaseError("", a, "a periodic axis must be periodic on both sides");
+    const double length = b.domain.length(a);
+    if (!(length > 0.0) || !std::isfinite(length))
+      throw CaseError("", a, fmt::format("the domain's {} extent must be > 0", axis_name[a]));
+    const bool walled = b.wall(a, 0) || b.wall(a, 1);
+    if (walled && length < 2.0 * radius)
+      throw CaseError(
+          "", a,
+          fmt::format("the walled {} axis is {:.6g} long, less than two kernel supports "
+                      "plus the list skin (2 x {:.6g} at h_over_dx = {:.6g})",
+                      axis_name[a], length, radius, cfg.h / cfg.dx));
+    if (b.periodic(a) && std::floor(length / radius) < 3.0)
+      throw CaseError("", a,
+                      fmt::format("the periodic {} axis is {:.6g} long, less than three kernel "
+                                  "supports plus the list skin (3 x {:.6g} at h_over_dx = {:.6g})",
+                                  axis_name[a], length, radius, cfg.h / cfg.dx));
+  }
+}
+
+template <int D>
 Solver<D>::Solver(Case<D> c)
     : case_(std::move(c)),
       ghosts_(case_.boundaries,
               case_.physics.interaction_support() + case_.physics.neighbour_skin * case_.physics.h,
               case_.physics.gravity),
       monitor_(case_.physics.monitor, case_.boundaries, case_.physics.phases) {
+  validate(case_);
+  set_up();
+  rebuild();
+  evaluate(RatePart::All);
+  scan_and_limit();
+}
+
+template <int D>
+void Solver<D>::set_up() {
   const PhysicsConfig<D>& cfg = case_.physics;
-  if (!(cfg.h > 0.0)) throw std::invalid_argument("physics: smoothing length h must be > 0");
-  if (cfg.phases.empty()) throw std::invalid_argument("physics: at least one phase is needed");
   Particles<D>& p = case_.particles;
-  if (p.fluid_count == 0) throw std::invalid_argument("case: no particles");
-  for (PhaseId ph : p.phase)
-    if (ph >= cfg.phases.size()) throw std::invalid_argument("case: particle with unknown phase");
-  for (const auto& tag : case_.tags)
-    if (tag.values.size() != p.fluid_count)
-      throw std::invalid_argument("case: tag '" + tag.name + "' has the wrong length");
-  if (!(cfg.neighbour_skin >= 0.0)) throw std::invalid_argument("physics: neighbour skin must be >= 0");
   list_radius_ = cfg.interaction_support() + cfg.neighbour_skin * cfg.h;
   case_.boundaries.validate(list_radius_);
 
@@ -55,10 +118,6 @@ Solver<D>::Solver(Case<D> c)
   surface_tension_ = make_surface_tension(cfg);
   // Room for the mirror particles of a few layers, so ghosts rarely reallocate.
   p.reserve(p.fluid_count * 2 + 64);
-
-  rebuild();
-  evaluate(RatePart::All);
-  scan_and_limit();
 }
 
 template <int D>

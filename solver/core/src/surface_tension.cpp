@@ -89,7 +89,11 @@ std::unique_ptr<SurfaceTension<D>> make_surface_tension(const PhysicsConfig<D>& 
   if (config.phases.size() > max_phases) throw std::invalid_argument("phases: at most 4 phases are supported");
   if (config.surface_tension_model == SurfaceTensionModel::Cohesion)
     return with_kernel(config.kernel, [&](auto kernel) -> std::unique_ptr<SurfaceTension<D>> {
-      return std::make_unique<Cohesion<D, decltype(kernel)>>(config);
+      using K = decltype(kernel);
+      if constexpr (kernel_built(K::name))
+        return std::make_unique<Cohesion<D, K>>(config);
+      else
+        throw std::invalid_argument("kernel: " + kernel_not_built_message(K::name));
     });
   const FormulationEntry& f = formulation(config.formulation);
   if (!f.make_csf)

@@ -7,12 +7,14 @@
 //   gradient_factor(r)  = (dW/dr) / r, so that grad_i W_ij = gradient_factor * (x_i - x_j).
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "sph/kernels_built.hpp"
 
 namespace sph {
 
@@ -164,6 +166,23 @@ inline std::string_view kernel_name(KernelKind kind) {
   for (const KernelInfo& k : kernels)
     if (k.kind == kind) return k.name;
   return "?";
+}
+
+// Whether this binary holds the pair loops of the kernel (SPH_KERNELS_BUILT).
+constexpr bool kernel_built(std::string_view name) {
+  for (std::string_view k : kernels_built)
+    if (k == name) return true;
+  return false;
+}
+inline bool kernel_built(KernelKind kind) {
+  return kernel_built(kernel_name(kind));
+}
+
+inline std::string kernel_not_built_message(std::string_view name) {
+  std::string built;
+  for (std::string_view k : kernels_built) built += (built.empty() ? "" : ", ") + std::string(k);
+  return "'" + std::string(name) + "' is not built into this binary (built: " + built +
+         "; configure with -DSPH_KERNELS_BUILT= for all)";
 }
 
 // Calls f(K{}) with the kernel type: the one runtime branch, taken outside the loops.

@@ -13,6 +13,13 @@
 // Time step: dt = min(cfl h / max(c + |u|), f_force sqrt(h/|a|_max), f_visc h^2/nu_max),
 // with each phase's sound speed at its largest current density; with surface
 // tension the force limit also holds dt <= f_cap sqrt(rho_min h^3 / (2 pi sigma)).
+//
+// Checkpoints (checkpoint.cpp): write_state() saves everything the continuation
+// depends on, and the constructor from a StateReader continues from it bitwise
+// as if never interrupted: the fluid particles in their current order, the
+// rates of the last evaluation (Verlet reuses them), the positions of the last
+// list build (the list is rebuilt from them without reordering, so every sum
+// runs in the same order), time, step, time step and counters.
 
 #include <cstdint>
 #include <optional>
@@ -31,10 +38,30 @@ namespace sph {
 
 enum class TimeStepLimit { Acoustic = 0, Force = 1, Viscous = 2 };
 
+class StateReader;
+class StateWriter;
+
+// A case the solver cannot run. `key` names the input that decides it when the
+// core knows it (kernel, formulation, ...); `axis` is the domain axis (0 = x,
+// 1 = y) whose length is at fault, or -1, so that a scene can name its key.
+struct CaseError : std::invalid_argument {
+  CaseError(std::string key, int axis, const std::string& what)
+      : std::invalid_argument(what), key(std::move(key)), axis(axis) {}
+  std::string key;
+  int axis;
+};
+
 template <int D>
 class Solver {
  public:
   explicit Solver(Case<D> c);
+  // Continues from a checkpoint of a solver of the same case (the same scene and
+  // parameters); throws CheckpointError if the state does not fit the case.
+  Solver(Case<D> c, StateReader& state);
+
+  // The checks of the constructor, without allocating anything: throws CaseError.
+  static void validate(const Case<D>& c);
+  void write_state(StateWriter& out) const;
 
   double time() const { return time_; }
   std::uint64_t step_count() const { return steps_; }
@@ -62,6 +89,8 @@ class Solver {
   bool step(double dt_max);
 
  private:
+  void set_up();                           // everything but the state, after validate()
+  void rebuild_list_at_built_positions();  // the list of the last rebuild, no reordering
   void evaluate(RatePart part);  // rates_ (the part named) at the current state
   void prepare_sources();  // pressure and mirror particles from the current state
   void wrap_periodic();

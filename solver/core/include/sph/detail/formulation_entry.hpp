@@ -6,6 +6,8 @@
 // detail/pair_loop.hpp as well, and the loops are instantiated there.
 
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "sph/detail/csf.hpp"
 #include "sph/formulations/formulation.hpp"
@@ -18,17 +20,26 @@ namespace sph::detail {
 template <class Formulation, class Kernel>
 std::unique_ptr<PairForces<2>> pair_loop_for(const PhysicsConfig<2>& config);
 
+// Only the kernels built into this binary are instantiated (kernels_built.hpp).
 template <class Formulation>
 std::unique_ptr<PairForces<2>> make_pair_forces_of(const PhysicsConfig<2>& config) {
-  return with_kernel(config.kernel, [&](auto kernel) {
-    return pair_loop_for<Formulation, decltype(kernel)>(config);
+  return with_kernel(config.kernel, [&](auto kernel) -> std::unique_ptr<PairForces<2>> {
+    using K = decltype(kernel);
+    if constexpr (kernel_built(K::name))
+      return pair_loop_for<Formulation, K>(config);
+    else
+      throw std::invalid_argument("kernel: " + kernel_not_built_message(K::name));
   });
 }
 
 template <class Formulation>
 std::unique_ptr<SurfaceTension<2>> make_csf_of(const PhysicsConfig<2>& config) {
   return with_kernel(config.kernel, [&](auto kernel) -> std::unique_ptr<SurfaceTension<2>> {
-    return std::make_unique<Csf<2, decltype(kernel), typename Formulation::Weighting>>(config);
+    using K = decltype(kernel);
+    if constexpr (kernel_built(K::name))
+      return std::make_unique<Csf<2, K, typename Formulation::Weighting>>(config);
+    else
+      throw std::invalid_argument("kernel: " + kernel_not_built_message(K::name));
   });
 }
 

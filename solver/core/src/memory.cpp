@@ -1,0 +1,116 @@
+#include "sph/memory.hpp"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <string>
+
+namespace sph {
+namespace {
+
+// The list holds every source within radius rho (in dx) of a particle: on a
+// lattice, at most the cells whose centres lie within rho + sqrt(2)/2.
+double neighbours_within(double rho) {
+  const double r = rho + 0.5 * std::numbers::sqrt2;
+  return std::numbers::pi * r * r;
+}
+
+double list_radius(const PhysicsConfig<2>& c) {
+  return c.interaction_support() + c.neighbour_skin * c.h;
+}
+
+// Code, libraries, thread stacks and malloc arenas of a few threads.
+constexpr double fixed_bytes = 256.0 * 1024 * 1024;
+
+}  // namespace
+
+MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, std::size_t tags) {
+  MemoryEstimate e;
+  e.fluid = n;
+  e.ghosts = g;
+  e.neighbours = neighbours_within(list_radius(c) / c.dx);
+  const double t = static_cast<double>(tags);
+  // Bytes per fluid particle. Arrays filled by push_back may hold twice their size.
+  double fluid = 0.0;
+  fluid += 57.0 * 2.0;     // position, velocity, density, pressure, mass, phase: reserved for 2n
+  fluid += 4.0 * 2.0;      // id
+  fluid += 8.0 * 2.0 * t;  // scene tags
+  fluid += 16.0;           // positions at the last list build
+  fluid += 24.0 + (c.xsph() ? 16.0 : 0.0);  // rates
+  fluid += 33.0;                            // reordering scratch
+  fluid += c.density_reinit != DensityReinit::None ? 8.0 : 0.0;
+  fluid += 8.0;                       // mirror offsets
+  fluid += 4.0 + 4.0 * e.neighbours;  // neighbour list
+  fluid += c.integrator == "rk4" ? 80.0 : c.integrator == "predictor_corrector" ? 40.0 : 16.0;
+  // A frame in memory: its arrays, then the appended blob and the document that holds it.
+  fluid += 80.0 + 8.0 * t + 17.0 + 2.0 * (121.0 + 8.0 * t);
+  fluid += 80.0;  // probes: a colour-field snapshot and its grid, contour grids at dx/2
+  // Per particle of fluid or mirror: the cell grid, the pair loop's gathered sources, the CSF.
+  const bool csf = c.surface_tension_on() && !c.cohesion();
+  const double any = 8.0 + 80.0 + (csf ? 48.0 : 0.0);
+  e.fixed = fixed_bytes;
+  e.bytes = fixed_bytes + n * (fluid + any) + g * (57.0 + any + 5.0);
+  return e;
+}
+
+double ghost_bound(const PhysicsConfig<2>& c, double lx, double ly) {
+  const double r = list_radius(c);
+  return (2.0 * (lx + ly) * r + 4.0 * r * r) / (c.dx * c.dx);
+}
+
+double machine_memory_bytes() {
+  double bytes = std::numeric_limits<double>::infinity();
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib = 0.0;
+  while (meminfo >> key >> kib) {
+    if (key == "MemTotal:") {
+      bytes = kib * 1024.0;
+      break;
+    }
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  // cgroup v2, then v1: a container may be given less than the machine.
+  for (const char* f :
+       {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(f);
+    double limit = 0.0;
+    if (in >> limit && limit > 0.0) bytes = std::min(bytes, limit);
+  }
+  for (int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    rlimit r{};
+    if (getrlimit(resource, &r) == 0 && r.rlim_cur != RLIM_INFINITY)
+      bytes = std::min(bytes, static_cast<double>(r.rlim_cur));
+  }
+  return bytes;
+}
+
+std::string memory_shortfall(const PhysicsConfig<2>& c, double n, double ghosts, double extra) {
+  const double available = machine_memory_bytes();
+  const MemoryEstimate e = estimate_memory(c, n, ghosts);
+  const double needed = e.bytes + extra;
+  if (std::isfinite(needed) && needed <= available) return "";
+  const double room = (available - e.fixed - extra) / std::max(e.bytes_per_particle(), 1.0);
+  return fmt::format(
+      "the case would hold {:.3g} particles and need about {} of memory; this machine has {} "
+      "(room for about {:.2g} particles of this case)",
+      n, format_bytes(needed), format_bytes(available), std::max(room, 0.0));
+}
+
+std::string format_bytes(double bytes) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int u = 0;
+  while (bytes >= 1024.0 && u < 6) {
+    bytes /= 1024.0;
+    ++u;
+  }
+  if (u == 6 && bytes >= 1024.0) return fmt::format("{:.2g} {}", bytes, units[u]);
+  return fmt::format("{:.3g} {}", bytes, units[u]);
+}
+
+}  // namespace sph

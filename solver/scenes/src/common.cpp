@@ -6,6 +6,22 @@
 
 #include "sph/formulations/formulation.hpp"
 #include "sph/integrators/integrator.hpp"
+#include "sph/memory.hpp"
+
+namespace sph {
+
+void validate_built(const BuiltScene& built) {
+  try {
+    Solver<2>::validate(built.initial);
+  } catch (const CaseError& e) {
+    std::string key = e.key;
+    if (key.empty() && e.axis >= 0)
+      key = built.extent_keys[e.axis].empty() ? "h_over_dx" : built.extent_keys[e.axis];
+    throw InputError(key.empty() ? std::string(e.what()) : key + ": " + e.what());
+  }
+}
+
+}  // namespace sph
 
 namespace sph::scenes {
 namespace {
@@ -151,6 +167,14 @@ CommonParameters CommonParameters::read(const ParameterSet& p) {
   c.output.t_end = p.real("t_end");
   c.output.diagnostics_interval = p.real("output.diagnostics_interval");
   c.output.frame_interval = p.real("output.frame_interval");
+  auto bound = [&](const char* key, double interval, double most, const char* what) {
+    if (interval > 0.0 && !(c.output.t_end / interval <= most))
+      throw InputError(
+          fmt::format("{}: expected at least t_end / {:g} = {:.6g} (at most {:g} {}), got {:.6g}",
+                      key, most, c.output.t_end / most, most, what, interval));
+  };
+  bound("output.diagnostics_interval", c.output.diagnostics_interval, max_diagnostics_rows, "rows");
+  bound("output.frame_interval", c.output.frame_interval, max_frames, "frames");
 
   c.density_ratio = p.real("density_ratio");
   c.gamma_heavy = p.real("gamma_heavy");
@@ -193,9 +217,21 @@ PhysicsConfig<2> CommonParameters::physics(double dx, double rho_heavy) const {
   return c;
 }
 
-void fill_lattice(double x0, double x1, double y0, double y1, double dx,
-                  const std::function<void(double, double)>& add) {
-  const long nx = std::lround((x1 - x0) / dx), ny = std::lround((y1 - y0) / dx);
+void check_memory(const PhysicsConfig<2>& physics, double n, double ghosts) {
+  const std::string shortfall = memory_shortfall(physics, n, ghosts);
+  if (!shortfall.empty()) throw InputError("resolution: " + shortfall);
+}
+
+void fill_lattice(const PhysicsConfig<2>& physics, double x0, double x1, double y0, double y1,
+                  double dx, const std::function<void(double, double)>& add) {
+  // Counted in floating point first: a huge resolution must not overflow the count.
+  const double cols = std::round((x1 - x0) / dx), rows = std::round((y1 - y0) / dx);
+  if (!(cols >= 0.0 && rows >= 0.0))
+    throw InputError(
+        fmt::format("resolution: the lattice would have {:.3g} x {:.3g} particles", cols, rows));
+  if (cols * rows == 0.0) return;
+  check_memory(physics, cols * rows, ghost_bound(physics, x1 - x0, y1 - y0));
+  const long nx = static_cast<long>(cols), ny = static_cast<long>(rows);
   for (long j = 0; j < ny; ++j)
     for (long i = 0; i < nx; ++i) add(x0 + (i + 0.5) * dx, y0 + (j + 0.5) * dx);
 }

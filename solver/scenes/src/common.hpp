@@ -90,9 +90,20 @@ struct CommonParameters {
 enum : PhaseId { heavy = 0, light = 1 };
 
 // Particles on the cell-centred lattice of spacing dx that fills [x0,x1]x[y0,y1];
-// calls add(x, y) for each, rows from the bottom.
-void fill_lattice(double x0, double x1, double y0, double y1, double dx,
-                  const std::function<void(double, double)>& add);
+// calls add(x, y) for each, rows from the bottom. Before the first, refuses
+// (InputError naming `resolution`) a lattice of more particles than this
+// machine's memory can run with `physics` (sph/memory.hpp).
+void fill_lattice(const PhysicsConfig<2>& physics, double x0, double x1, double y0, double y1,
+                  double dx, const std::function<void(double, double)>& add);
+
+// The same refusal for n particles (and at most `ghosts` mirror particles).
+void check_memory(const PhysicsConfig<2>& physics, double n, double ghosts);
+
+// Bounds of the output schedule: the schedule advances by one interval per row
+// or frame, and diagnostics.csv is held in memory (~20 columns of ~17 characters a
+// row); frames.pvd is rewritten with every frame.
+constexpr double max_diagnostics_rows = 1e6;
+constexpr double max_frames = 1e4;
 
 // A box with the given side kinds.
 Boundaries<2> box_boundaries(double x0, double x1, double y0, double y1, SideKind left,

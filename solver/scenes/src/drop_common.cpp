@@ -153,6 +153,15 @@ class DropProbes final : public SceneProbes {
     return m;
   }
 
+  void save(StateWriter& out) const override {
+    for (const auto* series : {&time_, &jump_, &deformation_, &speed_}) out.values(*series);
+  }
+  void restore(StateReader& in) override {
+    in.values(time_);
+    for (auto* series : {&jump_, &deformation_, &speed_})
+      in.values(*series, time_.size(), "samples");
+  }
+
  private:
   double deformation(const Particles<2>& p) {
     colour_.bind(p);
@@ -248,7 +257,7 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
     return dx * dx + dy * dy < 1.0;
   };
   std::vector<Vec2> positions;
-  fill_lattice(0.0, g.box, 0.0, g.box, g.dx, [&](double x, double y) {
+  fill_lattice(c.physics, 0.0, g.box, 0.0, g.box, g.dx, [&](double x, double y) {
     positions.push_back(Vec2{{x, y}});
     if (inside(x, y)) g.area0 += g.dx * g.dx;
   });
@@ -266,9 +275,18 @@ BuiltScene build_drop(const ParameterSet& p, DropShape shape) {
   built.time_unit = 1.0;
   built.output = common.output;
   const double far = c.physics.support() + c.physics.interaction_support();
+  // The pressure probes search `far` around each particle on a grid of that
+  // cell size, which a periodic box must hold three times.
+  if (side == SideKind::Periodic && std::floor(g.box / far) < 3.0)
+    throw InputError(fmt::format(
+        "box_size: expected at least {:.6g} in a periodic box (three times the probes' reach of a "
+        "kernel support plus the interaction support, {:.6g}), got {:.6g}",
+        3.0 * far, far, g.box));
   Box<2> domain;
   domain.lo = Vec2{{0.0, 0.0}};
   domain.hi = Vec2{{g.box, g.box}};
+  built.extent_keys = {"box_size", "box_size"};
+  validate_built(built);  // before the colour field's grid, which needs the same periodic extent
   built.probes = std::make_unique<DropProbes>(
       g, c.boundaries,
       ColourField(c.physics.kernel, c.physics.h, domain, side == SideKind::Periodic), sigma, far);

@@ -66,6 +66,18 @@ class HydrostaticProbes final : public SceneProbes {
         {"interface_drift", (h - initial_interface_.value_or(h)) / height_},
     };
   }
+  void save(StateWriter& out) const override {
+    out.value<std::uint8_t>(initial_interface_.has_value());
+    out.value(initial_interface_.value_or(0.0));
+  }
+  void restore(StateReader& in) override {
+    const bool has = in.value<std::uint8_t>() != 0;
+    const double h = in.value<double>();
+    if (has)
+      initial_interface_ = h;
+    else
+      initial_interface_.reset();
+  }
 
  private:
   // Against the exact profile at each particle's height, relative to rho_heavy g H.
@@ -130,7 +142,7 @@ class Hydrostatic final : public Scene {
     HydrostaticColumn column({{y_interface, H, c.physics.phases[light].eos},
                               {0.0, y_interface, c.physics.phases[heavy].eos}},
                              g, common.background_pressure);
-    fill_lattice(0.0, W, 0.0, H, dx, [&](double x, double y) {
+    fill_lattice(c.physics, 0.0, W, 0.0, H, dx, [&](double x, double y) {
       const PhaseId ph = y < y_interface ? heavy : light;
       const double rho = column.density(y);
       c.particles.add(Vec2{{x, y}}, Vec2{}, rho, rho * dx * dx, ph);
@@ -139,6 +151,7 @@ class Hydrostatic final : public Scene {
     built.time_unit = std::sqrt(H / g);
     built.output = common.output;
     built.probes = std::make_unique<HydrostaticProbes>(column, W, H, dx, g, rho_heavy);
+    built.extent_keys = {"width", "depth_heavy + depth_light"};
     return built;
   }
 };

@@ -46,9 +46,9 @@ const TestCase& chosen(const ParameterSet& p) { return test_cases[p.integer("tes
 
 // The bubble is the lattice disc r < r_b whose area (particles x dx^2) is closest
 // to pi R^2: r_b = R misses it by 1% at R/dx = 16 (3.5% at 8, where no disc does better).
-double bubble_selection_radius(double dx) {
+double bubble_selection_radius(const PhysicsConfig<2>& physics, double dx) {
   std::vector<double> d;
-  fill_lattice(0.0, width, 0.0, height, dx, [&](double x, double y) {
+  fill_lattice(physics, 0.0, width, 0.0, height, dx, [&](double x, double y) {
     const double r = std::hypot(x - centre_x, y - centre_y);
     if (r < radius + 2.0 * dx) d.push_back(r);
   });
@@ -134,6 +134,16 @@ class HysingProbes final : public SceneProbes {
     };
   }
 
+  void save(StateWriter& out) const override {
+    for (double x : {area0_, area_, u_max_, t_u_max_, c_min_, t_c_min_, y_t3_, t_prev_, y_prev_})
+      out.value(x);
+  }
+  void restore(StateReader& in) override {
+    for (double* x :
+         {&area0_, &area_, &u_max_, &t_u_max_, &c_min_, &t_c_min_, &y_t3_, &t_prev_, &y_prev_})
+      *x = in.value<double>();
+  }
+
  private:
   double dx_;
   int test_case_;
@@ -215,8 +225,8 @@ class HysingBubble final : public Scene {
     HydrostaticColumn column({{0.0, height, c.physics.phases[heavy].eos}}, g, common.background_pressure);
     const double p_bubble_centre = column.pressure(centre_y) + c.physics.surface_tension / radius;
     const double rho_light = c.physics.phases[light].eos.rho0();
-    const double r_bubble = bubble_selection_radius(dx);
-    fill_lattice(0.0, width, 0.0, height, dx, [&](double x, double y) {
+    const double r_bubble = bubble_selection_radius(c.physics, dx);
+    fill_lattice(c.physics, 0.0, width, 0.0, height, dx, [&](double x, double y) {
       const bool in_bubble = std::hypot(x - centre_x, y - centre_y) < r_bubble;
       const PhaseId ph = in_bubble ? light : heavy;
       const double pressure = in_bubble ? p_bubble_centre + rho_light * g * (centre_y - y) : column.pressure(y);
@@ -227,6 +237,7 @@ class HysingBubble final : public Scene {
     built.time_unit = 1.0;
     built.output = common.output;
     built.probes = std::make_unique<HysingProbes>(dx, test_case, benchmark);
+    built.extent_keys = {"resolution", "resolution"};  // the benchmark's box, dx = R / resolution
     return built;
   }
 };

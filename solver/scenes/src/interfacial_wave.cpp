@@ -136,6 +136,15 @@ class InterfacialWaveProbes final : public SceneProbes {
     };
   }
 
+  void save(StateWriter& out) const override {
+    out.values(time_);
+    out.values(elevation_);
+  }
+  void restore(StateReader& in) override {
+    in.values(time_);
+    in.values(elevation_, time_.size(), "elevations");
+  }
+
  private:
   double wavelength() const { return 2.0 * pi / mode_.k; }
   // Height of heavy fluid in the vertical line at x, minus the rest depth.
@@ -239,7 +248,7 @@ class InterfacialWave final : public Scene {
       const Eos& e = heavy_phase ? heavy_eos : light_eos;
       return p_interface - e.density(p_interface) * g * (y - h1);
     };
-    fill_lattice(0.0, L, 0.0, H, dx, [&](double x0, double y0) {
+    fill_lattice(c.physics, 0.0, L, 0.0, H, dx, [&](double x0, double y0) {
       const bool is_heavy = y0 < h1;
       const Vec2 x = Vec2{{x0, y0}} + mode.displacement(x0, y0, is_heavy);
       const double pressure =
@@ -258,6 +267,9 @@ class InterfacialWave final : public Scene {
     Box<2> domain;
     domain.lo = Vec2{{0.0, 0.0}};
     domain.hi = Vec2{{L, H}};
+    // The periodic x axis is `resolution` particles long whatever the wavelength.
+    built.extent_keys = {"resolution", "depth_heavy + depth_light"};
+    validate_built(built);  // before the colour field's grid, which needs the same periodic extent
     built.probes = std::make_unique<InterfacialWaveProbes>(
         mode, ColourField(c.physics.kernel, c.physics.h, domain, true), dx, period);
     return built;

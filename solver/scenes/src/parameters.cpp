@@ -55,9 +55,12 @@ void check_number(const ParamSpec& s, double x, const std::string& shown) {
 ParamValue convert(const ParamSpec& s, const RawValue& raw) {
   const ParamValue& v = raw.value;
   auto mismatch = [&]() {
-    const std::string got = raw.from_text ? "'" + raw.text + "'" : type_name(v);
+    const std::string got = !raw.unsupported.empty() ? raw.unsupported
+                            : raw.from_text          ? "'" + shown(raw.text) + "'"
+                                                     : type_name(v);
     return InputError(fmt::format("{}: expected {}, got {}", s.key, s.expected(), got));
   };
+  if (!raw.unsupported.empty()) throw mismatch();
   switch (s.type) {
     case ParamType::Boolean:
       if (!std::holds_alternative<bool>(v)) throw mismatch();
@@ -83,7 +86,8 @@ ParamValue convert(const ParamSpec& s, const RawValue& raw) {
         bool found = false;
         for (const auto& c : s.choices) found = found || c == text;
         if (!found)
-          throw InputError(fmt::format("{}: expected {}, got '{}'", s.key, s.expected(), text));
+          throw InputError(
+              fmt::format("{}: expected {}, got '{}'", s.key, s.expected(), shown(text)));
       }
       return text;
     }
@@ -96,7 +100,29 @@ ParamValue convert(const ParamSpec& s, const RawValue& raw) {
   throw mismatch();
 }
 
-RawValue from_node(const std::string& key, const toml::node& node) {
+// What a TOML value is, for a message about a value no parameter takes.
+std::string node_kind(const toml::node& node) {
+  if (node.is_boolean()) return "a boolean";
+  if (node.is_integer()) return "an integer";
+  if (node.is_floating_point()) return "a number";
+  if (node.is_string()) return "a string";
+  if (node.is_date()) return "a date";
+  if (node.is_time()) return "a time";
+  if (node.is_date_time()) return "a date-time";
+  if (node.is_table()) return "a table";
+  if (const auto* a = node.as_array()) {
+    if (a->empty()) return "an empty list";
+    const std::string first = node_kind(*a->get(0));
+    for (const auto& e : *a)
+      if (node_kind(e) != first) return "a list of mixed values";
+    if (first.rfind("a list", 0) == 0 || first == "an empty list") return "a list of lists";
+    const auto space = first.find(' ');
+    return "a list of " + first.substr(space + 1) + "s";
+  }
+  return "a value of an unknown type";
+}
+
+RawValue from_node(const toml::node& node) {
   RawValue r;
   if (auto b = node.as_boolean()) r.value = b->get();
   else if (auto i = node.as_integer()) r.value = static_cast<std::int64_t>(i->get());
@@ -107,11 +133,14 @@ RawValue from_node(const std::string& key, const toml::node& node) {
     for (const auto& e : *a) {
       if (auto ei = e.as_integer()) xs.push_back(static_cast<double>(ei->get()));
       else if (auto ef = e.as_floating_point()) xs.push_back(ef->get());
-      else throw InputError(fmt::format("{}: expected a list of numbers", key));
+      else {
+        r.unsupported = node_kind(node);
+        return r;
+      }
     }
     r.value = xs;
   } else {
-    throw InputError(fmt::format("{}: unsupported value type", key));
+    r.unsupported = node_kind(node);
   }
   return r;
 }
@@ -120,11 +149,46 @@ void flatten(const toml::table& t, const std::string& prefix, std::map<std::stri
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (auto sub = node.as_table()) flatten(*sub, key, out);
-    else out[key] = from_node(key, node);
+    else
+      out[key] = from_node(node);
   }
 }
 
 }  // namespace
+
+std::string escape_controls(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const auto c = static_cast<unsigned char>(text[k]);
+    const bool nel = c == 0xc2 && k + 1 < text.size() && static_cast<unsigned char>(text[k + 1]) == 0x85;
+    const bool separator = c == 0xe2 && k + 2 < text.size() && static_cast<unsigned char>(text[k + 1]) == 0x80 &&
+                           (static_cast<unsigned char>(text[k + 2]) & 0xfe) == 0xa8;  // U+2028, U+2029
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
+    else if (nel) {
+      out += "\\u0085";
+      ++k;
+    } else if (separator) {
+      out += fmt::format("\\u{:04x}", 0x2000 + (static_cast<unsigned char>(text[k + 2]) - 0x80));
+      k += 2;
+    } else out += static_cast<char>(c);
+  }
+  return out;
+}
+
+std::string shown(std::string_view text) {
+  if (text.size() <= 80) return escape_controls(text);
+  return escape_controls(text.substr(0, 60)) + fmt::format("... ({} characters)", text.size());
+}
+
+std::string scene_name_of(const RawValue& v) {
+  if (const auto* text = std::get_if<std::string>(&v.value)) return *text;
+  if (v.from_text) return v.text;
+  throw InputError(fmt::format("scene: expected a scene name (a string), got {}",
+                               v.unsupported.empty() ? type_name(v.value) : v.unsupported));
+}
 
 std::string format_value(const ParamValue& v) {
   return std::visit(
@@ -248,14 +312,15 @@ ParameterSet resolve_parameters(const ParameterSchema& schema, const std::string
   for (const auto& [key, raw] : input) {
     if (key == "scene") continue;
     if (!schema.find(key))
-      throw InputError(fmt::format("{}: unknown key for scene '{}' (see `sph list {}`)", key,
+      throw InputError(fmt::format("{}: unknown key for scene '{}' (see `sph list {}`)", shown(key),
                                    scene, scene));
   }
   ParameterSet set;
   for (const auto& spec : schema.specs()) {
     auto it = input.find(spec.key);
     if (it != input.end()) set.set(spec.key, convert(spec, it->second));
-    else if (spec.derived_default) set.set(spec.key, convert(spec, {spec.derived_default(set), "", false}));
+    else if (spec.derived_default)
+      set.set(spec.key, convert(spec, {spec.derived_default(set), "", false, ""}));
     else set.set(spec.key, spec.default_value);
   }
   return set;
@@ -267,8 +332,8 @@ std::map<std::string, RawValue> read_toml_file(const std::string& path) {
     t = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", path, where.line, where.column,
-                                 e.description()));
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", shown(path), where.line,
+                                 where.column, shown(e.description())));
   }
   std::map<std::string, RawValue> out;
   flatten(t, "", out);
@@ -278,19 +343,23 @@ std::map<std::string, RawValue> read_toml_file(const std::string& path) {
 std::pair<std::string, RawValue> parse_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set: expected key=value, got '{}'", assignment));
+    throw InputError(fmt::format("--set: expected key=value, got '{}'", shown(assignment)));
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   RawValue raw;
   raw.text = text;
   raw.from_text = true;
+  raw.value = text;  // unless it is one TOML value: a bare string such as formulation=monaghan
   try {
-    toml::table t = toml::parse("v = " + text);
-    raw.value = from_node(key, *t.get("v")).value;
+    const toml::table t = toml::parse("v = " + text);
+    const toml::node* node = t.get("v");
+    // `1 \n w = 2` parses too, as two keys: only a text that is one value is one.
+    if (t.size() == 1 && node) {
+      const RawValue parsed = from_node(*node);
+      // Not a value any parameter takes: the text itself (a string key may accept it).
+      if (parsed.unsupported.empty()) raw.value = parsed.value;
+    }
   } catch (const toml::parse_error&) {
-    raw.value = text;  // not a TOML value: a bare string such as formulation=monaghan
-  } catch (const InputError&) {
-    raw.value = text;
   }
   return {key, raw};
 }

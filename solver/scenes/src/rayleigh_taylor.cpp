@@ -88,6 +88,16 @@ class RayleighTaylorProbes final : public SceneProbes {
     return m;
   }
 
+  void save(StateWriter& out) const override {
+    for (double x : {last_t_, last_bubble_, last_spike_, max_kinetic_}) out.value(x);
+    out.values(at_whole_);
+  }
+  void restore(StateReader& in) override {
+    for (double* x : {&last_t_, &last_bubble_, &last_spike_, &max_kinetic_})
+      *x = in.value<double>();
+    in.values(at_whole_);
+  }
+
  private:
   // The highest light particle (tip of the rising finger) and the lowest heavy one
   // (tip of the falling finger), with their x.
@@ -190,7 +200,7 @@ class RayleighTaylor final : public Scene {
     const HydrostaticColumn column({{1.0, height, heavy_eos}, {0.0, 1.0, light_eos}}, g,
                                    common.background_pressure);
     double potential0 = 0.0;
-    fill_lattice(0.0, width, 0.0, height, dx, [&](double x, double y) {
+    fill_lattice(c.physics, 0.0, width, 0.0, height, dx, [&](double x, double y) {
       const double interface = 1.0 - a * std::sin(2.0 * std::numbers::pi * x / lambda);
       const PhaseId ph = y > interface ? heavy : light;
       const double rho = (ph == heavy ? heavy_eos : light_eos).density(column.pressure(y));
@@ -203,6 +213,8 @@ class RayleighTaylor final : public Scene {
     Box<2> domain;
     domain.lo = Vec2{{0.0, 0.0}};
     domain.hi = Vec2{{width, height}};
+    built.extent_keys = {"resolution", "resolution"};  // a fixed box of 1/dx = resolution
+    validate_built(built);  // before the colour field's grid, which needs the same periodic extent
     built.probes = std::make_unique<RayleighTaylorProbes>(
         ColourField(c.physics.kernel, c.physics.h, domain, sides == SideKind::Periodic),
         potential0);

@@ -120,6 +120,23 @@ class BubbleProbes final : public SceneProbes {
     };
   }
 
+  void save(StateWriter& out) const override {
+    out.value<std::uint64_t>(samples_);
+    for (double x : {centroid0_, centroid_, hump_, hump_max_, roughness0_, roughness_,
+                     roughness_max_, roughness_sum_, gap_sum_})
+      out.value(x);
+    out.value<std::uint64_t>(stray_);
+    out.value<std::uint64_t>(stray_max_);
+  }
+  void restore(StateReader& in) override {
+    samples_ = in.value<std::uint64_t>();
+    for (double* x : {&centroid0_, &centroid_, &hump_, &hump_max_, &roughness0_, &roughness_,
+                      &roughness_max_, &roughness_sum_, &gap_sum_})
+      *x = in.value<double>();
+    stray_ = in.value<std::uint64_t>();
+    stray_max_ = in.value<std::uint64_t>();
+  }
+
  private:
   static const std::vector<double>& tag(const Solver<2>& s, const std::string& name) {
     for (const auto& t : s.tags())
@@ -217,7 +234,7 @@ class RisingBubble final : public Scene {
                               {0.0, geo.interface_y, c.physics.phases[heavy].eos}},
                              g, common.background_pressure);
     ParticleTag y0{"y0", {}}, from_bubble{"from_bubble", {}};
-    fill_lattice(geo.x_min, geo.x_max, 0.0, geo.height, geo.dx, [&](double x, double y) {
+    fill_lattice(c.physics, geo.x_min, geo.x_max, 0.0, geo.height, geo.dx, [&](double x, double y) {
       const bool in_bubble = x * x + (y - geo.bubble_y) * (y - geo.bubble_y) < geo.R * geo.R;
       const PhaseId ph = in_bubble || y > geo.interface_y ? light : heavy;
       const double rho = c.physics.phases[ph].eos.density(column.pressure(y));
@@ -230,6 +247,7 @@ class RisingBubble final : public Scene {
     built.time_unit = std::sqrt(geo.R / g);
     built.output = common.output;
     built.probes = std::make_unique<BubbleProbes>(geo, c.boundaries);
+    built.extent_keys = {"tank_width", "tank_height"};
     return built;
   }
 };

@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -77,7 +78,21 @@ struct RawValue {
   ParamValue value;
   std::string text;       // as the user wrote it (for --set), used where a string is expected
   bool from_text = false;
+  // A TOML value no parameter can take ("a list of strings", "a date"): refused,
+  // with this description, when the key is checked against the schema.
+  std::string unsupported;
 };
+
+// The scene a `scene = ...` value names; InputError if it is not a string.
+std::string scene_name_of(const RawValue& v);
+
+// Text on one line: control characters (\n, \x1b, ...) and the Unicode line
+// separators U+0085, U+2028 and U+2029 escaped.
+std::string escape_controls(std::string_view text);
+
+// User text for a message: escape_controls(), and cut to its first 60 bytes
+// (with the full length) when longer than 80.
+std::string shown(std::string_view text);
 
 class ParameterSet {
  public:

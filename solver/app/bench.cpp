@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,11 +15,29 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <new>
 
 #include "sph/run.hpp"
 
 namespace sph {
 namespace {
+
+// An even resolution, so the two layers hold whole rows.
+int resolution_for(int particles) {
+  return 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
+}
+
+ParameterSet bench_parameters(int particles, const BenchOptions& o) {
+  std::map<std::string, RawValue> input;
+  for (const std::string& a :
+       {fmt::format("resolution={}", resolution_for(particles)),
+        std::string("formulation=") + o.formulation, std::string("density_ratio=0.5"),
+        std::string("artificial_viscosity_alpha=0.02")}) {
+    auto [k, v] = parse_override(a);
+    input[k] = v;
+  }
+  return resolve_scene_input(*find_scene("hydrostatic"), input);
+}
 
 long peak_rss_kib() {
   std::ifstream status("/proc/self/status");
@@ -35,20 +54,10 @@ long peak_rss_kib() {
 }
 
 std::string measure(int particles, int threads, const BenchOptions& o) {
-  const Scene* scene = find_scene("hydrostatic");
-  // An even resolution, so the two layers hold whole rows.
-  const int resolution = 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
-  std::map<std::string, RawValue> input;
-  for (const std::string& a :
-       {fmt::format("resolution={}", resolution), std::string("formulation=") + o.formulation,
-        std::string("density_ratio=0.5"), std::string("artificial_viscosity_alpha=0.02")}) {
-    auto [k, v] = parse_override(a);
-    input[k] = v;
-  }
-  const ParameterSet p = resolve_scene_input(*scene, input);
+  const ParameterSet p = bench_parameters(particles, o);
   omp_set_num_threads(threads);
   const long rss_before = peak_rss_kib();
-  BuiltScene built = scene->build(p);
+  BuiltScene built = build_validated(*find_scene("hydrostatic"), p);
   Solver<2> solver(std::move(built.initial));
   for (int k = 0; k < 5; ++k) solver.step(1e30);  // warm-up
   // The fastest of a few repeats: the machine's noise only ever slows a run down.
@@ -74,7 +83,39 @@ std::string measure(int particles, int threads, const BenchOptions& o) {
 
 }  // namespace
 
+void check_threads(int threads, const char* option) {
+  cpu_set_t set;
+  const int cores =
+      sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : omp_get_num_procs();
+  const int most = 4 * std::max(cores, 1);
+  if (threads < 1 || threads > most)
+    throw InputError(fmt::format("{}: expected an integer from 1 to {} (4 per core), got {}",
+                                 option, most, threads));
+}
+
 int run_bench(const BenchOptions& o) {
+  // Every configuration is checked before the first runs.
+  if (o.particle_counts.empty()) throw InputError("--particles: expected at least one count");
+  if (o.thread_counts.empty()) throw InputError("--threads: expected at least one count");
+  for (int threads : o.thread_counts) check_threads(threads);
+  if (o.steps < 1)
+    throw InputError(fmt::format("--steps: expected an integer >= 1, got {}", o.steps));
+  if (o.repeats < 1)
+    throw InputError(fmt::format("--repeats: expected an integer >= 1, got {}", o.repeats));
+  for (int particles : o.particle_counts) {
+    if (particles < 16)
+      throw InputError(
+          fmt::format("--particles: expected at least 16 (a 4 x 4 column), got {}", particles));
+    try {
+      build_validated(*find_scene("hydrostatic"), bench_parameters(particles, o));
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      throw InputError(what.rfind("formulation:", 0) == 0
+                           ? "--" + what
+                           : fmt::format("--particles {}: {}", particles, what));
+    }
+  }
+
   fmt::print("hydrostatic scene, {} formulation, kernel wendland_c2, h/dx 1.5, verlet "
              "(1 right-hand side/step: a momentum and a continuity pass), artificial viscosity and "
              "gravity on; fastest of {} repeats of {} steps\n",
@@ -82,20 +123,29 @@ int run_bench(const BenchOptions& o) {
   fmt::print("{:>9} {:>7} {:>6} {:>9} {:>14} {:>14} {:>10} {:>10}\n", "particles", "threads",
              "steps", "wall_s", "particle-st/s", "pairs/s", "neighbours", "bytes/part");
   std::fflush(stdout);
+  int code = 0;
   for (int particles : o.particle_counts)
     for (int threads : o.thread_counts) {
       int fd[2];
-      if (pipe(fd) != 0) return 1;
+      if (pipe(fd) != 0) throw std::runtime_error("bench: cannot create a pipe");
+      std::fflush(stdout);
       const pid_t child = fork();
+      if (child < 0) throw std::runtime_error("bench: cannot fork");
       if (child == 0) {
         close(fd[0]);
+        // The first byte says how it went: 0 a line of figures, 3 out of memory, 1 another error.
         std::string line;
+        char status = 0;
         try {
           line = measure(particles, threads, o);
+        } catch (const std::bad_alloc&) {
+          status = 3;
+          line = "out of memory";
         } catch (const std::exception& e) {
-          line = std::string("error: ") + e.what();
+          status = 1;
+          line = e.what();
         }
-        line += "\n";
+        line = std::string(1, status) + line + "\n";
         (void)!write(fd[1], line.data(), line.size());
         close(fd[1]);
         _exit(0);
@@ -108,10 +158,23 @@ int run_bench(const BenchOptions& o) {
       close(fd[0]);
       int status = 0;
       waitpid(child, &status, 0);
-      fmt::print("{}", out);
+      if (out.empty() || out[0] != 0) {
+        // A measurement that failed (or a child killed, by the OOM killer say): one line, go on.
+        const int failed = out.empty() ? 3 : out[0];
+        std::string what = out.empty() ? (WIFSIGNALED(status)
+                                              ? fmt::format("killed by signal {}", WTERMSIG(status))
+                                              : std::string("no result"))
+                                       : out.substr(1);
+        while (!what.empty() && what.back() == '\n') what.pop_back();
+        std::fprintf(stderr, "sph: error: bench with %d particles, %d threads: %s\n", particles,
+                     threads, what.c_str());
+        code = std::max(code, failed);
+        continue;
+      }
+      fmt::print("{}", out.substr(1));
       std::fflush(stdout);
     }
-  return 0;
+  return code;
 }
 
 }  // namespace sph

@@ -12,7 +12,13 @@ struct BenchOptions {
   std::string formulation = "colagrossi_landrini";
 };
 
-// Prints one line per (particle count, thread count); returns the exit code.
+// Prints one line per (particle count, thread count) on stdout, errors on
+// stderr; returns the exit code (2 for bad options, before anything runs).
 int run_bench(const BenchOptions& options);
+
+// --threads N: InputError unless 1 <= N <= 4 x the cores this process may use.
+// More threads than cores only slow a run down (every parallel loop waits for
+// the slowest), and OpenMP cannot start some 10^5 of them at all.
+void check_threads(int threads, const char* option = "--threads");
 
 }  // namespace sph

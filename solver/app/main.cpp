@@ -1,22 +1,42 @@
-// The `sph` command: parse, dispatch, print. Exit codes: 0 success, 1 a failed
-// verification check (or a run that ended with an error), 2 bad input.
+// The `sph` command: parse, dispatch, print. Exit codes:
+//   0    success (a run that completed, or ended unstable: a verdict, not an error)
+//   1    a failed verification check, a run unstable with --fail-on-unstable, or
+//        a run that ended with an error that is neither input nor environment
+//   2    bad input: one line on stderr naming the key; nothing is written
+//   3    an environment fault: unwritable output, disk full, out of memory
+//   128 + signal (130 SIGINT, 143 SIGTERM)  a run stopped with a checkpoint
+// Every error is one line on stderr.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "bench.hpp"
 #include "sph/formulations/formulation.hpp"
 #include "sph/integrators/integrator.hpp"
+#include "sph/output.hpp"
 #include "sph/run.hpp"
 #include "sph/verification/verification.hpp"
 
 namespace {
 
-constexpr int exit_bad_input = 2;
+constexpr int exit_failed = 1, exit_bad_input = 2, exit_environment = 3;
+
+// A message on one line, whatever it holds (the values in it are the user's).
+std::string one_line(std::string_view message) {
+  if (message.size() <= 4000) return sph::escape_controls(message);
+  return sph::escape_controls(message.substr(0, 4000)) + "...";
+}
+
+int fail(int code, std::string_view message) {
+  std::fprintf(stderr, "sph: error: %s\n", one_line(message).c_str());
+  return code;
+}
 
 void print_scene(const sph::Scene& scene) {
   fmt::print("{}: {}\n  time: {}\n", scene.name(), scene.summary(), scene.time_scale());
@@ -68,6 +88,7 @@ nlohmann::json catalogue_json() {
   for (const sph::KernelInfo& k : sph::kernels)
     kernels.push_back({{"name", k.name},
                        {"description", k.description},
+                       {"built", sph::kernel_built(k.name)},
                        {"support_factor", k.support_factor},
                        {"reference", k.reference}});
   nlohmann::json integrators = nlohmann::json::array();
@@ -92,7 +113,9 @@ void print_catalogue() {
     fmt::print("  {:<22} {}\n  {:<22} {}; {}\n", f.info.name, f.info.description, "", f.info.equations,
                f.info.reference);
   fmt::print("\nkernels (kernel = NAME):\n");
-  for (const sph::KernelInfo& k : sph::kernels) fmt::print("  {:<22} {}; {}\n", k.name, k.description, k.reference);
+  for (const sph::KernelInfo& k : sph::kernels)
+    fmt::print("  {:<22} {}; {}{}\n", k.name, k.description, k.reference,
+               sph::kernel_built(k.name) ? "" : " (not built into this binary)");
   fmt::print("\nintegrators (integrator = NAME):\n");
   for (const sph::IntegratorInfo& i : sph::integrators())
     fmt::print("  {:<22} {} ({} evaluation{}/step)\n", i.name, i.description, i.evaluations_per_step,
@@ -113,25 +136,33 @@ int main(int argc, char** argv) {
   list->add_flag("--json", list_json, "machine-readable output");
 
   auto* run = app.add_subcommand("run", "run a scene; writes scene.toml, diagnostics.csv, summary.json, frames/");
-  std::string scene_file, scene_name, out_dir = "out";
+  std::string scene_file, scene_name, out_dir = "out", resume_dir;
   std::vector<std::string> sets;
   int threads = 0;
+  double checkpoint_interval = 0.0;
   bool quiet = false, fail_on_unstable = false, dry_run = false;
   run->add_option("input", scene_file, "scene TOML file");
   run->add_option("--scene", scene_name, "scene by name (defaults for every parameter)");
   run->add_option("--set", sets, "override a parameter: key=value (TOML value, dotted keys)")->take_all();
-  run->add_option("--out", out_dir, "output folder")->capture_default_str();
-  run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)");
+  auto* out_option = run->add_option("--out", out_dir, "output folder")->capture_default_str();
+  auto* threads_option =
+      run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)");
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--fail-on-unstable", fail_on_unstable, "exit 1 when the run ends unstable");
   run->add_flag("--dry-run", dry_run, "print the resolved scene.toml and run nothing");
+  auto* checkpoint_option = run->add_option("--checkpoint-interval", checkpoint_interval,
+                                            "write DIR/checkpoint.bin every SECONDS of wall time "
+                                            "(always when stopped by SIGINT/SIGTERM)");
+  run->add_option(
+      "--resume", resume_dir,
+      "continue the interrupted or killed run in DIR from DIR/checkpoint.bin, writing into DIR");
 
   auto* verify = app.add_subcommand("verify", "run the verification cases; exit 1 if any fails");
   std::string suite = "quick", case_name, verify_out = "results/verify";
   verify->add_option("--suite", suite, "quick or full")->check(CLI::IsMember({"quick", "full"}))->capture_default_str();
   verify->add_option("--case", case_name, "one case by name");
   verify->add_option("--out", verify_out, "output folder")->capture_default_str();
-  verify->add_option("--threads", threads, "OpenMP threads");
+  auto* verify_threads = verify->add_option("--threads", threads, "OpenMP threads");
   bool verify_list = false, verbose = false;
   verify->add_flag("--list", verify_list, "list the cases and exit");
   verify->add_flag("--verbose", verbose, "show the progress of each run");
@@ -147,15 +178,18 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : exit_bad_input;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    return fail(exit_bad_input, e.what());
   }
 
   try {
+    if ((threads_option->count() > 0 || verify_threads->count() > 0)) sph::check_threads(threads);
+
     if (*list) {
       if (!list_scene.empty()) {
         const sph::Scene* s = sph::find_scene(list_scene);
-        if (!s) throw sph::InputError(fmt::format("scene: unknown scene '{}'", list_scene));
+        if (!s)
+          throw sph::InputError(fmt::format("scene: unknown scene '{}'", sph::shown(list_scene)));
         if (list_json) fmt::print("{}\n", scene_json(*s).dump(2));
         else print_scene(*s);
         return 0;
@@ -176,7 +210,29 @@ int main(int argc, char** argv) {
     }
 
     if (*run) {
+      if (checkpoint_option->count() > 0 &&
+          !(checkpoint_interval > 0.0 && std::isfinite(checkpoint_interval)))
+        throw sph::InputError(
+            fmt::format("--checkpoint-interval: expected a number of seconds > 0, got {}",
+                        checkpoint_interval));
       std::map<std::string, sph::RawValue> input;
+      sph::RunOptions options;
+      if (!resume_dir.empty()) {
+        // Everything comes from DIR: its scene.toml is the resolved input.
+        if (!scene_file.empty() || !scene_name.empty() || !sets.empty() ||
+            out_option->count() > 0 || dry_run)
+          throw sph::InputError(
+              "--resume: the scene and the folder come from DIR (no input file, --scene, "
+              "--set, --out or --dry-run with it)");
+        const std::filesystem::path toml = std::filesystem::path(resume_dir) / "scene.toml";
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(toml, ec))
+          throw sph::InputError(fmt::format(
+              "--resume: {} has no scene.toml (not the folder of a run)", sph::shown(resume_dir)));
+        scene_file = toml.string();
+        out_dir = resume_dir;
+        options.resume = true;
+      }
       if (!scene_file.empty()) input = sph::read_toml_file(scene_file);
       for (const auto& s : sets) {
         auto [k, v] = sph::parse_override(s);
@@ -186,15 +242,14 @@ int main(int argc, char** argv) {
         auto it = input.find("scene");
         if (it == input.end())
           throw sph::InputError("scene: expected a scene name (`scene = \"...\"` in the input or --scene NAME)");
-        const auto& v = it->second;
-        const auto* text = std::get_if<std::string>(&v.value);
-        scene_name = text ? *text : v.text;
+        scene_name = sph::scene_name_of(it->second);
       }
       const sph::Scene* scene = sph::find_scene(scene_name);
       if (!scene) {
         std::string names;
         for (const auto& s : sph::all_scenes()) names += (names.empty() ? "" : ", ") + s->name();
-        throw sph::InputError(fmt::format("scene: unknown scene '{}' (expected one of {})", scene_name, names));
+        throw sph::InputError(fmt::format("scene: unknown scene '{}' (expected one of {})",
+                                          sph::shown(scene_name), names));
       }
       const sph::ParameterSet parameters = sph::resolve_scene_input(*scene, input);
       if (dry_run) {
@@ -202,11 +257,13 @@ int main(int argc, char** argv) {
         fmt::print("{}", parameters.to_toml(scene->name()));
         return 0;
       }
-      sph::RunOptions options;
+      if (out_dir.empty()) throw sph::InputError("--out: expected a folder, got an empty path");
       options.out_dir = out_dir;
       options.threads = threads;
       options.quiet = quiet;
-      const nlohmann::json summary = sph::run_scene(*scene, parameters, options);
+      options.checkpoint_interval = checkpoint_interval;
+      const sph::RunOutcome outcome = sph::run(*scene, parameters, options);
+      const nlohmann::json& summary = outcome.summary;
       const std::string status = summary["status"];
       if (!quiet) {
         fmt::print("{}: {} at t_star = {:.4g} after {} steps ({:.1f} s){}\n", scene->name(), status,
@@ -215,8 +272,20 @@ int main(int argc, char** argv) {
                    status == "completed" ? "" : ": " + summary["reason"].get<std::string>());
         fmt::print("{}\n", summary["metrics"].dump());
       }
-      if (status == "error") return 1;
-      if (status == "unstable" && fail_on_unstable) return 1;
+      switch (outcome.ending) {
+        case sph::RunOutcome::Ending::Interrupted:
+          if (!quiet)
+            std::fprintf(stderr, "sph: %s\n",
+                         one_line(summary["reason"].get<std::string>()).c_str());
+          return 128 + outcome.signal;
+        case sph::RunOutcome::Ending::Environment:
+          return fail(exit_environment, summary["reason"].get<std::string>());
+        case sph::RunOutcome::Ending::Failed:
+          return fail(exit_failed, summary["reason"].get<std::string>());
+        case sph::RunOutcome::Ending::Finished:
+          break;
+      }
+      if (status == "unstable" && fail_on_unstable) return exit_failed;
       return 0;
     }
 
@@ -231,7 +300,8 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (selected.empty())
-        throw sph::InputError(fmt::format("--case: unknown verification case '{}'", case_name));
+        throw sph::InputError(
+            fmt::format("--case: unknown verification case '{}'", sph::shown(case_name)));
       sph::verification::CaseContext ctx;
       ctx.out_dir = verify_out;
       ctx.threads = threads;
@@ -242,8 +312,15 @@ int main(int argc, char** argv) {
 
     if (*bench) return sph::run_bench(bench_options);
   } catch (const sph::InputError& e) {
-    std::fprintf(stderr, "sph: error: %s\n", e.what());
-    return exit_bad_input;
+    return fail(exit_bad_input, e.what());
+  } catch (const sph::OutputError& e) {
+    return fail(exit_environment, e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    return fail(exit_environment, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(exit_environment, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(exit_failed, e.what());
   }
   return 0;
 }

@@ -1,25 +1,88 @@
 #include "sph/output.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <stdexcept>
+#include <regex>
 
 namespace sph {
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& path, int error) {
+  throw OutputError(fmt::format("cannot write {}: {}", path.string(), std::strerror(error)));
+}
+
+// Writes everything, retrying after a signal; false with errno set otherwise.
+bool write_all(int fd, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::filesystem::path temporary_name(const std::filesystem::path& path) {
+  return path.parent_path() /
+         fmt::format(".{}.tmp{}", path.filename().string(), static_cast<long>(::getpid()));
+}
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
-  const auto tmp = path.parent_path() /
-                   fmt::format(".{}.tmp{}", path.filename().string(), static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) throw std::runtime_error("write failed: " + tmp.string());
+  const auto tmp = temporary_name(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(path, errno);
+  // fsync: the data is on the disk before the name points to it (a crash of
+  // the machine leaves the old file or the new one, never an empty one).
+  if (!write_all(fd, contents.data(), contents.size()) || ::fsync(fd) != 0) {
+    const int error = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail(path, error);
   }
-  std::filesystem::rename(tmp, path);
+  if (::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    fail(path, error);
+  }
+}
+
+void reserve_space(const std::filesystem::path& path, std::size_t bytes) {
+  const auto tmp = temporary_name(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(path, errno);
+  int error = ::posix_fallocate(fd, 0, static_cast<off_t>(bytes));
+  if (error == EOPNOTSUPP || error == EINVAL) {  // a filesystem without it: write the bytes
+    const std::string zeros(bytes, '\0');
+    error = write_all(fd, zeros.data(), zeros.size()) && ::fsync(fd) == 0 ? 0 : errno;
+  }
+  ::close(fd);
+  if (error != 0) {
+    ::unlink(tmp.c_str());
+    fail(path, error);
+  }
+}
+
+std::size_t remove_orphan_temporaries(const std::filesystem::path& dir) {
+  static const std::regex orphan(
+      R"(\.(scene\.toml|diagnostics\.csv|summary\.json|checkpoint\.bin|frames\.pvd|frame_[0-9]+\.vtu)\.tmp[0-9]+)");
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code remove_ec;
+    if (std::regex_match(it->path().filename().string(), orphan) &&
+        std::filesystem::remove(it->path(), remove_ec))
+      ++removed;
+  }
+  return removed;
 }
 
 namespace {

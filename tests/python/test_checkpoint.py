@@ -27,6 +27,16 @@ SCENES = {
     "square_drop": ["resolution=4", "t_end=0.3", "surface_tension=1", "formulation=monaghan"],
     "hysing_bubble": ["resolution=4", "t_end=0.3"],
 }
+# Every formulation, with the per-particle state it adds (number densities, summed
+# densities and their masses, the light phase's shift), and the density diffusion term.
+FORMULATIONS = {
+    f"rising_bubble_{name}": ("rising_bubble", ["resolution=4", "t_end=0.4", "density_ratio=0.1",
+                                                f"formulation={name}"])
+    for name in ["hu_adams", "grenier", "rezavand_riemann", "monaghan", "colagrossi_landrini"]
+}
+FORMULATIONS["hydrostatic_density_diffusion"] = ("hydrostatic", ["resolution=8", "t_end=1",
+                                                                 "density_diffusion=0.1"])
+CASES = {**{scene: (scene, sets) for scene, sets in SCENES.items()}, **FORMULATIONS}
 # Counters and figures that a resumed run must reproduce exactly.
 SAME = ["status", "t_end_reached", "time", "steps", "particles", "evaluations", "pair_interactions",
         "peak_particles_with_ghosts", "neighbour_rebuilds", "wall_reflections", "time_step_limits",
@@ -80,15 +90,22 @@ def test_every_scene_is_covered():
     assert sorted(s["name"] for s in listed["scenes"]) == sorted(SCENES)
 
 
-@pytest.mark.parametrize("scene", sorted(SCENES))
-def test_a_stopped_run_resumes_bitwise(tmp_path, scene):
-    # SIGTERM at a random moment (a fixed seed per scene), then --resume with
+def test_every_formulation_is_covered():
+    listed = json.loads(subprocess.run([sph_path(), "list", "--json"], capture_output=True, text=True,
+                                       check=True).stdout)
+    covered = {sets[-1].split("=")[1] for scene, sets in FORMULATIONS.values() if sets[-1].startswith("formulation=")}
+    assert sorted(f["name"] for f in listed["formulations"]) == sorted(covered)
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_a_stopped_run_resumes_bitwise(tmp_path, case):
+    # SIGTERM at a random moment (a fixed seed per case), then --resume with
     # another thread count: every probe's accumulated state (maxima, means,
     # time series) must come back, or the metrics differ.
-    sets = SCENES[scene]
+    scene, sets = CASES[case]
     reference = tmp_path / "reference"
     _, wall = reference_run(scene, sets, reference)
-    rng = random.Random(scene)
+    rng = random.Random(case)
     out = tmp_path / "stopped"
     for attempt in range(4):
         shutil.rmtree(out, ignore_errors=True)

@@ -93,19 +93,21 @@ def child_usage(argv):
     return usage
 
 
-def test_the_memory_estimate_bounds_real_runs(sph, tmp_path):
+@pytest.mark.parametrize("formulation", ["colagrossi_landrini", "rezavand_riemann"])
+def test_the_memory_estimate_bounds_real_runs(sph, tmp_path, formulation):
     # The estimate refuses a case that cannot fit, so it must not be below what a
     # run really holds, and it must not refuse much that fits: between the
     # measured growth of the peak memory from n1 to n2 particles and 3 times it
     # (fixed costs cancel in the difference). Frames on: a frame in memory is the
-    # largest transient.
+    # largest transient. rezavand_riemann: the number densities and the light
+    # phase's shift that some formulations add.
     exe = sph_path()
     rss, estimate = [], []
     for resolution in (100, 300):
         out = tmp_path / str(resolution)
         argv = [exe, "run", "--scene", "hydrostatic", "--set", f"resolution={resolution}",
                 "--set", "t_end=0.004", "--set", "output.frame_interval=0.004",
-                "--out", str(out), "--quiet", "--threads", "1"]
+                "--set", f"formulation={formulation}", "--out", str(out), "--quiet", "--threads", "1"]
         rss.append(child_usage(argv).ru_maxrss * 1024)
         summary = json.loads((out / "summary.json").read_text())
         assert summary["status"] == "completed"
@@ -337,3 +339,14 @@ def test_a_domain_too_small_for_the_kernel_names_the_key(sph, scene, sets, key):
     assert proc.returncode == 2
     line = one_error_line(proc, key, "kernel supports")
     assert "boundaries:" not in line and "cell grid" not in line and "case:" not in line
+
+
+def test_a_term_the_formulation_cannot_take_is_refused_by_a_dry_run(sph, tmp_path):
+    # Known only to the pair loop's factory: a summed density has no continuity
+    # equation to diffuse. It must be refused before a run starts, as input.
+    args = ["--scene", "rising_bubble", "--set", "formulation=hu_adams", "--set", "density_diffusion=0.1"]
+    for extra in (["--dry-run"], ["--out", str(tmp_path / "run"), "--quiet"]):
+        proc = sph("run", *args, *extra, check=False)
+        assert proc.returncode == 2, proc.stderr
+        one_error_line(proc, "density_diffusion:", "hu_adams")
+    assert not (tmp_path / "run").exists()

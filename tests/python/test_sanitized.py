@@ -1,5 +1,5 @@
 """Short runs of the AddressSanitizer + UBSan build (the `asan` preset, which
-holds the Wendland kernel's pair loops only): every scene, both formulations,
+holds the Wendland kernel's pair loops only): every scene, every formulation,
 every integrator and optional term, a checkpoint and a resume, and the fault
 paths. The sanitizers end the process with exit code 86 (ASan) or 87 (UBSan)
 on the first error (CMakePresets.json), which fails the run it is in.
@@ -35,6 +35,11 @@ RUNS = {
     "square_drop_monaghan_csf": ["--scene", "square_drop", "--set", "resolution=4", "--set", "t_end=0.1",
                                  "--set", "surface_tension=1", "--set", "formulation=monaghan"],
     "hysing_bubble": ["--scene", "hysing_bubble", "--set", "resolution=4", "--set", "t_end=0.1"],
+    "hydrostatic_density_diffusion": ["--scene", "hydrostatic", "--set", "resolution=8", "--set", "t_end=0.2",
+                                      "--set", "density_diffusion=0.1"],
+    **{f"rising_bubble_{name}": ["--scene", "rising_bubble", "--set", "resolution=4", "--set", "t_end=0.1",
+                                 "--set", "density_ratio=0.1", "--set", f"formulation={name}"]
+       for name in ("hu_adams", "grenier", "rezavand_riemann")},
 }
 
 

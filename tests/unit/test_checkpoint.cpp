@@ -34,6 +34,7 @@ void check_same(const Solver<2>& a, const Solver<2>& b) {
   CHECK(same(p.velocity, q.velocity, n));
   CHECK(same(p.density, q.density, n));
   CHECK(same(p.pressure, q.pressure, n));
+  CHECK(same(p.mass, q.mass, n));
   CHECK(same(p.id, q.id, n));
   CHECK(a.time() == b.time());
   CHECK(a.step_count() == b.step_count());
@@ -61,6 +62,12 @@ TEST_CASE("a restored solver continues bitwise like the one that wrote the state
        {"resolution=18", "integrator=predictor_corrector", "surface_tension=0.01"}},
       {"static_drop",
        {"resolution=5", "surface_tension=1", "surface_tension_model=cohesion", "walls=free_slip"}},
+      // The state the other formulations add: masses set from a summed density, number
+      // densities, the light phase's shift; and the density diffusion term.
+      {"rising_bubble", {"resolution=4", "formulation=hu_adams", "density_ratio=0.1"}},
+      {"rising_bubble", {"resolution=4", "formulation=grenier", "integrator=rk4"}},
+      {"rising_bubble", {"resolution=4", "formulation=rezavand_riemann", "density_ratio=0.1"}},
+      {"hydrostatic", {"resolution=12", "density_diffusion=0.1", "integrator=predictor_corrector"}},
   };
   for (const Case& c : cases) {
     INFO(c.scene << " " << c.sets.front() << " " << c.sets[1]);

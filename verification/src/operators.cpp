@@ -178,6 +178,20 @@ ParticleSet::ParticleSet(const SetSpec& spec) : spec_(spec) {
   for (int j = -frame; j < n + frame; ++j)
     for (int i = -frame; i < n + frame; ++i)
       if (i < 0 || j < 0 || i >= n || j >= n) ghosts.push_back(site(i, j));
+  const std::size_t framed = targets + ghosts.size();
+  // An outer ring, one more frame wide, so that every frame particle a target sees has a
+  // full support for its number density sigma = sum W (number-density formulations). Its
+  // displacements come from a generator of their own, so the sets above do not change; it
+  // lies beyond every target's support, so no target's neighbour list changes either.
+  std::mt19937_64 ring_rng(spec.seed + 1);
+  for (int j = -2 * frame; j < n + 2 * frame; ++j)
+    for (int i = -2 * frame; i < n + 2 * frame; ++i) {
+      if (i >= -frame && j >= -frame && i < n + frame && j < n + frame) continue;
+      Vec2 x{{-0.5 + (i + 0.5) * dx, -0.5 + (j + 0.5) * dx}};
+      x[0] += spec.perturbation * dx * symmetric_unit(ring_rng);
+      x[1] += spec.perturbation * dx * symmetric_unit(ring_rng);
+      ghosts.push_back(x);
+    }
   particles_.resize_ghosts(ghosts.size());
   for (std::size_t g = 0; g < ghosts.size(); ++g) particles_.position[targets + g] = ghosts[g];
 
@@ -185,6 +199,21 @@ ParticleSet::ParticleSet(const SetSpec& spec) : spec_(spec) {
   grid_ = CellGrid<2>(Box<2>{Vec2{{-half, -half}}, Vec2{{half, half}}}, support(), {false, false});
   grid_.build(particles_.position.data(), particles_.size());
   neighbours_.build(grid_, particles_.position.data(), targets, support());
+
+  // sigma_i = sum_j W_ij of the targets and the frame (the ring's own is never read: 1/dx^2).
+  NeighbourList<2> all;
+  all.build(grid_, particles_.position.data(), framed, support());
+  number_density_.assign(particles_.size(), 1.0 / (dx * dx));
+  with_kernel(spec.kernel, [&](auto k) {
+    const KernelEvaluator<decltype(k), 2> W(h());
+    for (std::size_t i = 0; i < framed; ++i) {
+      double s = 0.0;
+      for (std::uint32_t e = all.begin(i); e < all.end(i); ++e)
+        s += W.value(norm(particles_.position[i] -
+                          particles_.position[NeighbourList<2>::index(all.entries()[e])]));
+      number_density_[i] = s;
+    }
+  });
 }
 
 void ParticleSet::assign_phases(Interface interface, double density_ratio,
@@ -260,6 +289,7 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
   auto l1 = [](const Vec2& v) { return std::abs(v[0]) + std::abs(v[1]); };
   std::vector<double> volume_of(p.size());  // V_j = m_j/rho_j, for the Laplacian's magnitude
   for (std::size_t j = 0; j < p.size(); ++j) volume_of[j] = p.mass[j] / p.density[j];
+  const std::vector<double>& sigma = set.number_density();
 #pragma omp parallel for schedule(static, 256)
   for (std::size_t i = 0; i < set.targets(); ++i) {
     const double rho_i = p.density[i];
@@ -273,8 +303,10 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
       const double r2 = norm2(d);
       const double F = kernel.gradient_factor(std::sqrt(r2));  // grad_i W_ij = F d
       const double grad_l1 = std::abs(F) * l1(d);
-      // e.g. eq. 6: m_j / rho_i;  eq. 10: m_j / rho_j
-      const double volume = weights.volume(p.mass[j], p.density[j], rho_i);
+      const OperatorPair pair{p.mass[i], rho_i,        sigma[i], std::abs(fi),
+                              p.mass[j], p.density[j], sigma[j], std::abs(p.pressure[j])};
+      // e.g. eq. 6: m_j / rho_i;  eq. 10: m_j / rho_j;  number density: 1/sigma_i
+      const double volume = weights.volume(pair);
       if constexpr (Op == Operator::Divergence) {
         const Vec2 uj = p.velocity[j];
         magnitude += volume * grad_l1 * (l1(uj - ui) + l1(ui) + l1(uj));
@@ -288,8 +320,7 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
         magnitude += c * (l1(ui - uj) + l1(ui) + l1(uj));
       } else {
         // e.g. eq. 8 times rho_i: rho_i m_j (p_i/rho_i^2 + p_j/rho_j^2);  eq. 11: (p_i + p_j) m_j/rho_j
-        magnitude += weights.pressure_magnitude(std::abs(fi), rho_i, std::abs(p.pressure[j]), p.mass[j], p.density[j]) *
-                     grad_l1;
+        magnitude += weights.pressure_magnitude(pair) * grad_l1;
       }
     }
     e.term_magnitude[i] = magnitude;
@@ -358,6 +389,22 @@ Estimate evaluate(ParticleSet& set, Operator op, Field field, const std::string&
     }
   }
 
+  // A density by summation is the formulation's own: rho = m sigma (restored afterwards, the
+  // set serves every formulation).
+  const FormulationTraits traits = sph::formulation(formulation).traits;
+  std::vector<double> assigned_density;
+  if (traits.density_by_summation) {
+    assigned_density = p.density;
+    for (std::size_t i = 0; i < p.size(); ++i) p.density[i] = p.mass[i] * set.number_density()[i];
+  }
+  struct Restore {
+    Particles<2>& p;
+    std::vector<double>& density;
+    ~Restore() {
+      if (!density.empty()) p.density = density;
+    }
+  } restore{p, assigned_density};
+
   with_kernel(set.spec().kernel,
               [&](auto kernel) { sum_terms<decltype(kernel)>(set, op, formulation, e); });
   if (op == Operator::Gradient) return e;
@@ -366,7 +413,7 @@ Estimate evaluate(ParticleSet& set, Operator op, Field field, const std::string&
   const PhysicsConfig<2> config = operator_physics(set, op, formulation, materials);
   auto forces = make_pair_forces(config);
   Rates<2> rates;
-  forces->evaluate({p, set.neighbours()}, rates,
+  forces->evaluate({p, set.neighbours(), nullptr, set.number_density().data()}, rates,
                    op == Operator::Divergence ? RatePart::Continuity : RatePart::Momentum);
   for (std::size_t i = 0; i < n; ++i) {
     const double rho_i = p.density[i];
@@ -438,7 +485,8 @@ ErrorNorms shear_layer_norms(ParticleSet& set, double density_ratio, const Mater
   const double nu = mu_heavy / materials.heavy_density;  // the same in both phases
   config.phases[0].kinematic_viscosity = config.phases[1].kinematic_viscosity = nu;
   Rates<2> rates;
-  make_pair_forces(config)->evaluate({p, set.neighbours()}, rates, RatePart::Momentum);
+  make_pair_forces(config)->evaluate({p, set.neighbours(), nullptr, set.number_density().data()},
+                                     rates, RatePart::Momentum);
   ErrorNorms out;
   double sum2 = 0.0;
   for (std::size_t i = 0; i < set.targets(); ++i) {
@@ -730,7 +778,7 @@ std::string orders_csv(const std::vector<OrderRow>& rows) {
       "refinement,perturbation,interface,density_ratio,field,operator,formulation,region,"
       "order_l2,stderr_l2,points_l2,order_max,stderr_max,exact,predicted\n";
   for (const auto& o : rows)
-    s += fmt::format("{},{},{},{},{},{},{},{},{:.4f},{:.4f},{},{:.4f},{:.4f},{},{:.4f}\n",
+    s += fmt::format("{},{},{},{},{},{},{},{},{:.6g},{:.4g},{},{:.6g},{:.4g},{},{:.6g}\n",
                      o.refinement, o.perturbation, name(o.interface), o.density_ratio,
                      name(o.field), name(o.op), o.formulation, name(o.region), o.l2.order,
                      o.l2.standard_error, o.l2.points, o.max.order, o.max.standard_error,
@@ -738,164 +786,5 @@ std::string orders_csv(const std::vector<OrderRow>& rows) {
   return s;
 }
 
-namespace {
-
-std::string number(double v) {
-  if (std::isnan(v)) return "–";
-  return fmt::format("{:.3g}", v);
-}
-
-std::string error_cell(const ErrorNorms& n) {
-  if (n.l2 <= n.rounding) return "0 (round-off)";
-  return fmt::format("{:.3e}", n.l2);
-}
-
-}  // namespace
-
-std::string markdown(const std::vector<ErrorRow>& rows, const std::vector<OrderRow>& order_rows) {
-  std::string md;
-  if (rows.empty()) return md;
-  // Reference level: the fixed-path level closest to dx = 1/40 (the growing path if no fixed one).
-  const bool have_fixed = std::any_of(rows.begin(), rows.end(),
-                                      [](const ErrorRow& r) { return r.refinement == "fixed"; });
-  const std::string path = have_fixed ? "fixed" : rows.front().refinement;
-  double ref_dx = 0.0;
-  for (const auto& r : rows)
-    if (r.refinement == path &&
-        (ref_dx == 0.0 || std::abs(std::log(r.dx * 40.0)) < std::abs(std::log(ref_dx * 40.0))))
-      ref_dx = r.dx;
-  std::vector<double> ratios, perturbations;
-  for (const auto& r : rows) {
-    if (std::find(ratios.begin(), ratios.end(), r.density_ratio) == ratios.end())
-      ratios.push_back(r.density_ratio);
-    if (std::find(perturbations.begin(), perturbations.end(), r.perturbation) ==
-        perturbations.end())
-      perturbations.push_back(r.perturbation);
-  }
-  auto find = [&](double perturbation, Interface interface, double ratio, Field field, Operator op,
-                  const std::string& formulation, Region region) -> const ErrorRow* {
-    for (const auto& r : rows)
-      if (r.refinement == path && r.dx == ref_dx && r.perturbation == perturbation &&
-          r.interface == interface && r.density_ratio == ratio && r.field == field && r.op == op &&
-          r.formulation == formulation && r.region == region)
-        return &r;
-    return nullptr;
-  };
-  std::vector<Interface> interfaces;
-  for (const auto& r : rows)
-    if (std::find(interfaces.begin(), interfaces.end(), r.interface) == interfaces.end())
-      interfaces.push_back(r.interface);
-  std::vector<Field> fields;
-  for (const auto& r : rows)
-    if (std::find(fields.begin(), fields.end(), r.field) == fields.end()) fields.push_back(r.field);
-
-  const double h_over_dx = [&] {
-    for (const auto& r : rows)
-      if (r.refinement == path && r.dx == ref_dx) return r.h / r.dx;
-    return 0.0;
-  }();
-  for (double perturbation : {0.0}) {
-    for (Interface interface : interfaces) {
-      md += fmt::format(
-          "\n### Interface L2 error against the density ratio: {} interface, regular lattice, "
-          "dx = 1/{:.0f}, h/dx = {:.3g}\n\n",
-          name(interface), 1.0 / ref_dx, h_over_dx);
-      md += "| operator | field | formulation | bulk (ratio 1)";
-      for (double ratio : ratios) md += fmt::format(" | ratio {}", ratio);
-      md += " |\n|---|---|---|---";
-      for (std::size_t k = 0; k < ratios.size(); ++k) md += "|---";
-      md += "|\n";
-      for (Operator op : all_operators)
-        for (Field field : fields)
-          for (const std::string& f : paper_first(formulation_names())) {
-            const ErrorRow* bulk =
-                find(perturbation, interface, ratios.front(), field, op, f, Region::Bulk);
-            if (!bulk) continue;
-            md += fmt::format("| {} | {} | {} | {}", name(op), name(field), f,
-                              error_cell(bulk->norms));
-            for (double ratio : ratios) {
-              const ErrorRow* r =
-                  find(perturbation, interface, ratio, field, op, f, Region::Interface);
-              md += " | " + (r ? error_cell(r->norms) : std::string("–"));
-            }
-            md += " |\n";
-          }
-    }
-  }
-  if (perturbations.size() > 1) {
-    const double ratio = ratios.back();
-    md += fmt::format(
-        "\n### L2 error against the perturbation: straight interface, ratio {}, linear and "
-        "trigonometric fields, dx = 1/{:.0f}, h/dx = {:.3g}\n\n",
-        ratio, 1.0 / ref_dx, h_over_dx);
-    md += "| operator | field | formulation | region";
-    for (double a : perturbations) md += fmt::format(" | {} dx", a);
-    md += " |\n|---|---|---|---";
-    for (std::size_t k = 0; k < perturbations.size(); ++k) md += "|---";
-    md += "|\n";
-    for (Operator op : all_operators)
-      for (Field field : {Field::Linear, Field::Trigonometric})
-        for (const std::string& f : paper_first(formulation_names()))
-          for (Region region : {Region::Bulk, Region::Interface}) {
-            if (!find(0.0, Interface::Straight, ratio, field, op, f, region)) continue;
-            md += fmt::format("| {} | {} | {} | {}", name(op), name(field), f, name(region));
-            for (double a : perturbations) {
-              const ErrorRow* r = find(a, Interface::Straight, ratio, field, op, f, region);
-              md += " | " + (r ? error_cell(r->norms) : std::string("–"));
-            }
-            md += " |\n";
-          }
-  }
-  if (!order_rows.empty()) {
-    // Trigonometric field, straight interface: observed L2 order (predicted) per path and set.
-    std::vector<std::pair<std::string, double>> columns;
-    for (const auto& o : order_rows)
-      if (o.field == Field::Trigonometric &&
-          std::find(columns.begin(), columns.end(), std::pair{o.refinement, o.perturbation}) ==
-              columns.end())
-        columns.emplace_back(o.refinement, o.perturbation);
-    std::sort(columns.begin(), columns.end());
-    auto find_order = [&](const std::string& path, double a, double ratio, Operator op,
-                          const std::string& f, Region region) -> const OrderRow* {
-      for (const auto& o : order_rows)
-        if (o.refinement == path && o.perturbation == a && o.interface == Interface::Straight &&
-            o.density_ratio == ratio && o.field == Field::Trigonometric && o.op == op &&
-            o.formulation == f && o.region == region)
-          return &o;
-      return nullptr;
-    };
-    md +=
-        "\n### Observed orders in h (least-squares slope of log L2 error against log h), "
-        "trigonometric field, straight interface; predicted in brackets\n\n"
-        "fixed: h/dx = const; growing: h ~ dx^0.5; a: perturbation / dx\n\n"
-        "| operator | formulation | region | ratio";
-    for (const auto& [path, a] : columns) md += fmt::format(" | {}, a = {}", path, a);
-    md += " |\n|---|---|---|---";
-    for (std::size_t k = 0; k < columns.size(); ++k) md += "|---";
-    md += "|\n";
-    const std::array<std::pair<std::string, Region>, 3> combos = {
-        std::pair{std::string("colagrossi_landrini"), Region::Bulk},
-        std::pair{std::string("colagrossi_landrini"), Region::Interface},
-        std::pair{std::string("monaghan"), Region::Interface}};
-    for (Operator op : all_operators)
-      for (const auto& [f, region] : combos)
-        for (double ratio : ratios) {
-          if (region == Region::Bulk && ratio != ratios.front()) continue;  // bulk: one phase
-          std::string line =
-              fmt::format("| {} | {} | {} | {}", name(op), f, name(region), ratio);
-          bool any = false;
-          for (const auto& [path, a] : columns) {
-            const OrderRow* o = find_order(path, a, ratio, op, f, region);
-            any = any || o;
-            line += " | " + (!o            ? std::string("–")
-                             : o->l2.exact ? std::string("exact")
-                                           : fmt::format("{} ({})", number(o->l2.order),
-                                                         number(o->predicted)));
-          }
-          if (any) md += line + " |\n";
-        }
-  }
-  return md;
-}
 
 }  // namespace sph::verification::operators

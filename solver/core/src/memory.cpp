@@ -10,6 +10,8 @@
 #include <numbers>
 #include <string>
 
+#include "sph/formulations/formulation.hpp"
+
 namespace sph {
 namespace {
 
@@ -52,7 +54,12 @@ MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, st
   fluid += 80.0;  // probes: a colour-field snapshot and its grid, contour grids at dx/2
   // Per particle of fluid or mirror: the cell grid, the pair loop's gathered sources, the CSF.
   const bool csf = c.surface_tension_on() && !c.cohesion();
-  const double any = 8.0 + 80.0 + (csf ? 48.0 : 0.0);
+  double any = 8.0 + 80.0 + (csf ? 48.0 : 0.0);
+  // What some formulations add: sigma of every particle, the light phase's position shift.
+  if (const FormulationEntry* f = find_formulation(c.formulation)) {
+    if (f->traits.number_density) any += 8.0;
+    if (f->traits.light_phase_transport_velocity) fluid += 16.0;
+  }
   e.fixed = fixed_bytes;
   e.bytes = fixed_bytes + n * (fluid + any) + g * (57.0 + any + 5.0);
   return e;

@@ -373,6 +373,12 @@ ParameterSet resolve_scene_input(const Scene& scene, std::map<std::string, RawVa
   return resolve_parameters(scene.schema(), scene.name(), input);
 }
 
+ParameterSet resolve_scene_input(const Scene& scene, const Overrides& overrides) {
+  std::map<std::string, RawValue> input;
+  for (const auto& [key, value] : overrides) input[key] = RawValue{value, "", false, ""};
+  return resolve_scene_input(scene, std::move(input));
+}
+
 BuiltScene build_validated(const Scene& scene, const ParameterSet& parameters) {
   BuiltScene built;
   try {

@@ -29,26 +29,26 @@ struct NumericsDefaults {
 };
 
 // formulation, kernel, h_over_dx, integrator, cfl, artificial viscosity, XSPH,
-// density re-initialisation, t_end, output.*.
+// density diffusion, the interface term of grenier, density re-initialisation, t_end, output.*.
 void declare_numerics(ParameterSchema& schema, const NumericsDefaults& defaults);
 
 // The two-phase EOS as a scene declares it: each default is a value or a rule
 // of parameters declared before it (with the rule's text for `sph list`).
 struct EosDeclaration {
   double density_ratio = 0.5;
-  std::string density_ratio_rule;  // non-empty: derived by density_ratio_of
-  Rule density_ratio_of;
-  std::string heavy_speed_rule;  // sound_speed_heavy is always derived
-  Rule heavy_speed;
+  std::string density_ratio_rule{};  // non-empty: derived by density_ratio_of
+  Rule density_ratio_of{};
+  std::string heavy_speed_rule{};  // sound_speed_heavy is always derived
+  Rule heavy_speed{};
   double gamma_light = 1.4;
-  std::string background_rule;  // non-empty: background_pressure derived by background
-  Rule background;
+  std::string background_rule{};  // non-empty: background_pressure derived by background
+  Rule background{};
 };
 
 // Surface tension, for scenes that have it: sigma defaults to 0 (off) or a rule.
 struct SurfaceTensionDeclaration {
-  std::string sigma_rule;
-  Rule sigma;
+  std::string sigma_rule{};
+  Rule sigma{};
 };
 
 // Declared after the scene's own keys, in this order: surface_tension and
@@ -66,6 +66,8 @@ struct CommonParameters {
   double cfl = 0.25;
   double artificial_viscosity_alpha = 0.0, artificial_viscosity_beta = 0.0;
   double xsph_epsilon = 0.0;
+  double density_diffusion = 0.0;   // delta-SPH delta; 0 = off
+  double interface_epsilon = 0.05;  // grenier's interface term
   DensityReinit density_reinit = DensityReinit::None;
   int density_reinit_interval = 0;
   OutputSchedule output;

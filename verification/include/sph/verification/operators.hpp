@@ -117,12 +117,15 @@ class ParticleSet {
   Particles<2>& particles() { return particles_; }
   const Particles<2>& particles() const { return particles_; }
   const NeighbourList<2>& neighbours() const { return neighbours_; }
+  // sigma_i = sum_j W_ij of every particle (positions only), for the number-density formulations.
+  const std::vector<double>& number_density() const { return number_density_; }
 
  private:
   SetSpec spec_;
   Particles<2> particles_;
   CellGrid<2> grid_;
   NeighbourList<2> neighbours_;
+  std::vector<double> number_density_;
   Interface interface_ = Interface::Straight;
   double density_ratio_ = 1.0;
 };
@@ -243,9 +246,7 @@ std::vector<OrderRow> orders(const std::vector<ErrorRow>& rows, KernelKind kerne
 
 std::string csv(const std::vector<ErrorRow>& rows);
 std::string orders_csv(const std::vector<OrderRow>& rows);
-// The tables of docs/verification/operators.md: interface errors against the density
-// ratio at one level, and the orders.
-std::string markdown(const std::vector<ErrorRow>& rows, const std::vector<OrderRow>& order_rows);
+// Markdown tables of these files: studies/verify_report.py.
 
 }  // namespace sph::verification::operators
 

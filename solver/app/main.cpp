@@ -146,16 +146,18 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override a parameter: key=value (TOML value, dotted keys)")->take_all();
   auto* out_option = run->add_option("--out", out_dir, "output folder")->capture_default_str();
   auto* threads_option =
-      run->add_option("--threads", threads, "OpenMP threads (results do not depend on it)");
+      run->add_option("--threads", threads, "OpenMP threads, 1 to 4 per core (results do not depend on it)");
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--fail-on-unstable", fail_on_unstable, "exit 1 when the run ends unstable");
   run->add_flag("--dry-run", dry_run, "print the resolved scene.toml and run nothing");
   auto* checkpoint_option = run->add_option("--checkpoint-interval", checkpoint_interval,
                                             "write DIR/checkpoint.bin every SECONDS of wall time "
-                                            "(always when stopped by SIGINT/SIGTERM)");
+                                            "(always when stopped by SIGINT/SIGTERM)")
+                               ->type_name("SECONDS");
   run->add_option(
       "--resume", resume_dir,
-      "continue the interrupted or killed run in DIR from DIR/checkpoint.bin, writing into DIR");
+      "continue the interrupted or killed run in DIR from DIR/checkpoint.bin, writing into DIR")
+      ->type_name("DIR");
 
   auto* verify = app.add_subcommand("verify", "run the verification cases; exit 1 if any fails");
   std::string suite = "quick", case_name, verify_out = "results/verify";

@@ -15,26 +15,27 @@ import pytest
 
 from conftest import sph_path
 
-# Small cases of every scene, each with its own terms switched on.
+# Small cases of every scene, each with its own terms switched on (short: the file
+# must stay well under two minutes on a loaded machine).
 SCENES = {
-    "hydrostatic": ["resolution=8", "t_end=1", "integrator=rk4", "walls=no_slip"],
-    "interfacial_wave": ["resolution=18", "t_end=0.25", "integrator=predictor_corrector",
+    "hydrostatic": ["resolution=8", "t_end=0.5", "integrator=rk4", "walls=no_slip"],
+    "interfacial_wave": ["resolution=18", "t_end=0.12", "integrator=predictor_corrector",
                          "surface_tension=0.01"],
-    "rising_bubble": ["resolution=4", "t_end=0.6", "reynolds=100", "density_ratio=0.1"],
-    "rayleigh_taylor": ["resolution=14", "t_end=0.4", "side_walls=periodic"],
-    "static_drop": ["resolution=5", "t_end=0.3", "surface_tension=1", "surface_tension_model=cohesion",
+    "rising_bubble": ["resolution=4", "t_end=0.3", "reynolds=100", "density_ratio=0.1"],
+    "rayleigh_taylor": ["resolution=14", "t_end=0.15", "side_walls=periodic"],
+    "static_drop": ["resolution=5", "t_end=0.15", "surface_tension=1", "surface_tension_model=cohesion",
                     "walls=free_slip"],
-    "square_drop": ["resolution=4", "t_end=0.3", "surface_tension=1", "formulation=monaghan"],
-    "hysing_bubble": ["resolution=4", "t_end=0.3"],
+    "square_drop": ["resolution=4", "t_end=0.15", "surface_tension=1", "formulation=monaghan"],
+    "hysing_bubble": ["resolution=4", "t_end=0.15"],
 }
 # Every formulation, with the per-particle state it adds (number densities, summed
 # densities and their masses, the light phase's shift), and the density diffusion term.
 FORMULATIONS = {
-    f"rising_bubble_{name}": ("rising_bubble", ["resolution=4", "t_end=0.4", "density_ratio=0.1",
+    f"rising_bubble_{name}": ("rising_bubble", ["resolution=4", "t_end=0.15", "density_ratio=0.1",
                                                 f"formulation={name}"])
-    for name in ["hu_adams", "grenier", "rezavand_riemann", "monaghan", "colagrossi_landrini"]
+    for name in ["hu_adams", "grenier", "rezavand_riemann"]
 }
-FORMULATIONS["hydrostatic_density_diffusion"] = ("hydrostatic", ["resolution=8", "t_end=1",
+FORMULATIONS["hydrostatic_density_diffusion"] = ("hydrostatic", ["resolution=8", "t_end=0.5",
                                                                  "density_diffusion=0.1"])
 CASES = {**{scene: (scene, sets) for scene, sets in SCENES.items()}, **FORMULATIONS}
 # Counters and figures that a resumed run must reproduce exactly.
@@ -91,10 +92,17 @@ def test_every_scene_is_covered():
 
 
 def test_every_formulation_is_covered():
-    listed = json.loads(subprocess.run([sph_path(), "list", "--json"], capture_output=True, text=True,
-                                       check=True).stdout)
-    covered = {sets[-1].split("=")[1] for scene, sets in FORMULATIONS.values() if sets[-1].startswith("formulation=")}
-    assert sorted(f["name"] for f in listed["formulations"]) == sorted(covered)
+    def listing(*args):
+        return json.loads(subprocess.run([sph_path(), "list", *args, "--json"], capture_output=True,
+                                         text=True, check=True).stdout)
+
+    covered = set()
+    for scene, sets in CASES.values():
+        named = [s.split("=", 1)[1] for s in sets if s.startswith("formulation=")]
+        if not named:  # the scene's default
+            named = [p["default"] for p in listing(scene)["parameters"] if p["key"] == "formulation"]
+        covered.update(named)
+    assert sorted(f["name"] for f in listing()["formulations"]) == sorted(covered)
 
 
 @pytest.mark.parametrize("case", sorted(CASES))

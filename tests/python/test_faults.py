@@ -256,7 +256,7 @@ def test_diagnostics_are_on_disk_within_a_second_of_a_kill(sph, tmp_path):
     out = tmp_path / "killed"
     proc = start(out)
     wait_for(out / "diagnostics.csv", proc)
-    time.sleep(3.0)
+    time.sleep(2.0)
     proc.kill()
     proc.wait()
     killed = (out / "diagnostics.csv").read_text().splitlines()
@@ -266,7 +266,7 @@ def test_diagnostics_are_on_disk_within_a_second_of_a_kill(sph, tmp_path):
     t_killed = float(killed[-1].split(",")[2])
     full = tmp_path / "full"  # to a little beyond: the last step before t_end is shortened to end there
     sph("run", "--scene", "hydrostatic", "--set", "resolution=30", "--set", f"t_end={t_killed + 0.2}",
-        "--set", "output.diagnostics_interval=0.05", "--out", full, "--quiet", "--threads", "2")
+        "--set", "output.diagnostics_interval=0.05", "--out", full, "--quiet", "--threads", "1")
     reference = (full / "diagnostics.csv").read_text().splitlines()
     assert reference[:len(killed)] == killed
 

@@ -31,11 +31,4 @@ build_release() {
   cmake --build --preset release -j "$(nproc)"
 }
 
-# AddressSanitizer + UBSan, the Wendland kernel's pair loops only (CMakePresets.json).
-build_asan() {
-  cd "$ROOT"
-  cmake --preset asan >/dev/null
-  cmake --build --preset asan -j "$(nproc)"
-}
-
 SPH="$ROOT/build/release/solver/app/sph"

@@ -22,23 +22,6 @@
 namespace sph {
 namespace {
 
-// An even resolution, so the two layers hold whole rows.
-int resolution_for(int particles) {
-  return 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
-}
-
-ParameterSet bench_parameters(int particles, const BenchOptions& o) {
-  std::map<std::string, RawValue> input;
-  for (const std::string& a :
-       {fmt::format("resolution={}", resolution_for(particles)),
-        std::string("formulation=") + o.formulation, std::string("density_ratio=0.5"),
-        std::string("artificial_viscosity_alpha=0.02")}) {
-    auto [k, v] = parse_override(a);
-    input[k] = v;
-  }
-  return resolve_scene_input(*find_scene("hydrostatic"), input);
-}
-
 long peak_rss_kib() {
   std::ifstream status("/proc/self/status");
   std::string key;
@@ -53,11 +36,34 @@ long peak_rss_kib() {
   return 0;
 }
 
+// The scene and its resolved parameters of one measurement (InputError on bad input).
+ParameterSet bench_case(int particles, const BenchOptions& o, const Scene*& scene) {
+  std::vector<std::string> sets;
+  if (o.scene.empty()) {
+    scene = find_scene("hydrostatic");
+    // An even resolution, so the two layers hold whole rows.
+    const int resolution = 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
+    sets = {fmt::format("resolution={}", resolution), std::string("formulation=") + o.formulation,
+            std::string("density_ratio=0.5"), std::string("artificial_viscosity_alpha=0.02")};
+  } else {
+    scene = find_scene(o.scene);
+    if (!scene) throw InputError(fmt::format("--scene: unknown scene '{}'", o.scene));
+    sets = o.sets;
+  }
+  std::map<std::string, RawValue> input;
+  for (const std::string& a : sets) {
+    auto [k, v] = parse_override(a);
+    input[k] = v;
+  }
+  return resolve_scene_input(*scene, input);
+}
+
 std::string measure(int particles, int threads, const BenchOptions& o) {
-  const ParameterSet p = bench_parameters(particles, o);
+  const Scene* scene = nullptr;
+  const ParameterSet p = bench_case(particles, o, scene);
   omp_set_num_threads(threads);
   const long rss_before = peak_rss_kib();
-  BuiltScene built = build_validated(*find_scene("hydrostatic"), p);
+  BuiltScene built = build_validated(*scene, p);
   Solver<2> solver(std::move(built.initial));
   for (int k = 0; k < 5; ++k) solver.step(1e30);  // warm-up
   // The fastest of a few repeats: the machine's noise only ever slows a run down.
@@ -102,29 +108,47 @@ int run_bench(const BenchOptions& o) {
     throw InputError(fmt::format("--steps: expected an integer >= 1, got {}", o.steps));
   if (o.repeats < 1)
     throw InputError(fmt::format("--repeats: expected an integer >= 1, got {}", o.repeats));
-  for (int particles : o.particle_counts) {
-    if (particles < 16)
-      throw InputError(
-          fmt::format("--particles: expected at least 16 (a 4 x 4 column), got {}", particles));
-    try {
-      build_validated(*find_scene("hydrostatic"), bench_parameters(particles, o));
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      throw InputError(what.rfind("formulation:", 0) == 0
-                           ? "--" + what
-                           : fmt::format("--particles {}: {}", particles, what));
+  if (o.scene.empty()) {
+    for (int particles : o.particle_counts) {
+      if (particles < 16)
+        throw InputError(
+            fmt::format("--particles: expected at least 16 (a 4 x 4 column), got {}", particles));
+      try {
+        const Scene* scene = nullptr;
+        const ParameterSet p = bench_case(particles, o, scene);
+        build_validated(*scene, p);
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        throw InputError(what.rfind("formulation:", 0) == 0
+                             ? "--" + what
+                             : fmt::format("--particles {}: {}", particles, what));
+      }
     }
+  } else {
+    const Scene* scene = nullptr;
+    const ParameterSet p = bench_case(0, o, scene);
+    build_validated(*scene, p);
   }
 
-  fmt::print("hydrostatic scene, {} formulation, kernel wendland_c2, h/dx 1.5, verlet "
-             "(1 right-hand side/step: a momentum and a continuity pass), artificial viscosity and "
-             "gravity on; fastest of {} repeats of {} steps\n",
-             o.formulation, o.repeats, o.steps);
+  if (o.scene.empty()) {
+    fmt::print("hydrostatic scene, {} formulation, kernel wendland_c2, h/dx 1.5, verlet "
+               "(1 right-hand side/step: a momentum and a continuity pass), artificial viscosity and "
+               "gravity on; fastest of {} repeats of {} steps\n",
+               o.formulation, o.repeats, o.steps);
+  } else {
+    std::string sets;
+    for (const std::string& a : o.sets) sets += " " + a;
+    fmt::print("scene {}{}{}; every step as `sph run` takes it (its walls, probes off); fastest of {} "
+               "repeats of {} steps\n",
+               o.scene, sets.empty() ? "" : ", --set", sets, o.repeats, o.steps);
+  }
+  std::vector<int> counts = o.particle_counts;
+  if (!o.scene.empty()) counts = {0};  // the scene's resolution decides
   fmt::print("{:>9} {:>7} {:>6} {:>9} {:>14} {:>14} {:>10} {:>10}\n", "particles", "threads",
              "steps", "wall_s", "particle-st/s", "pairs/s", "neighbours", "bytes/part");
   std::fflush(stdout);
   int code = 0;
-  for (int particles : o.particle_counts)
+  for (int particles : counts)
     for (int threads : o.thread_counts) {
       int fd[2];
       if (pipe(fd) != 0) throw std::runtime_error("bench: cannot create a pipe");

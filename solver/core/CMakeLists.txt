@@ -81,6 +81,8 @@ add_library(sph_core
   src/checkpoint.cpp
   src/memory.cpp
   src/surface_tension.cpp
+  src/dummy_walls.cpp
+  src/wall_geometry.cpp
 )
 target_include_directories(sph_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sph_core

@@ -27,6 +27,7 @@ SCENES = {
                     "walls=free_slip"],
     "square_drop": ["resolution=4", "t_end=0.15", "surface_tension=1", "formulation=monaghan"],
     "hysing_bubble": ["resolution=4", "t_end=0.15"],
+    "dam_break": ["resolution=8", "t_end=0.3"],  # dummy walls and air: its defaults
 }
 # Every formulation, with the per-particle state it adds (number densities, summed
 # densities and their masses, the light phase's shift), and the density diffusion term.
@@ -35,13 +36,15 @@ FORMULATIONS = {
                                                 f"formulation={name}"])
     for name in ["hu_adams", "grenier", "rezavand_riemann"]
 }
+FORMULATIONS["hydrostatic_dummy_walls"] = ("hydrostatic", ["resolution=8", "t_end=0.5",
+                                                           "wall_model=dummy"])
 FORMULATIONS["hydrostatic_density_diffusion"] = ("hydrostatic", ["resolution=8", "t_end=0.5",
                                                                  "density_diffusion=0.1"])
 CASES = {**{scene: (scene, sets) for scene, sets in SCENES.items()}, **FORMULATIONS}
 # Counters and figures that a resumed run must reproduce exactly.
 SAME = ["status", "t_end_reached", "time", "steps", "particles", "evaluations", "pair_interactions",
         "peak_particles_with_ghosts", "neighbour_rebuilds", "wall_reflections", "time_step_limits",
-        "metrics"]
+        "metrics", "wall_particles", "wall_crossings", "deepest_wall_crossing_dx"]
 
 
 def run_args(scene, sets, out):
@@ -82,7 +85,7 @@ def assert_same_run(resumed: Path, reference: Path):
         assert a[name] == b[name], f"{name} differs"
     sa, sb = summary(resumed), summary(reference)
     for key in SAME:
-        assert sa[key] == sb[key], key
+        assert sa.get(key) == sb.get(key), key  # the wall keys only with dummy walls
 
 
 def test_every_scene_is_covered():
@@ -152,7 +155,7 @@ def test_a_run_killed_at_random_points_resumes_bitwise(tmp_path):
     # The kills land after a random number of checkpoints plus a random part of
     # the interval, so anywhere between two checkpoints, whatever the machine's load.
     scene = "rising_bubble"
-    sets = ["resolution=5", "t_end=1", "density_ratio=0.1", "output.frame_interval=0.05",
+    sets = ["resolution=8", "t_end=2", "density_ratio=0.1", "output.frame_interval=0.05",
             "output.diagnostics_interval=0.01"]
     reference = tmp_path / "reference"
     reference_run(scene, sets, reference)

@@ -46,6 +46,8 @@ void Solver<D>::write_state(StateWriter& out) const {
   out.value(rebuilds_);
   out.value(reflections_);
   out.value<std::uint64_t>(peak_particles_);
+  out.value(crossings_);
+  out.value(deepest_crossing_);
 }
 
 template <int D>
@@ -54,6 +56,7 @@ Solver<D>::Solver(Case<D> c, StateReader& in)
       ghosts_(case_.boundaries,
               case_.physics.interaction_support() + case_.physics.neighbour_skin * case_.physics.h,
               case_.physics.gravity),
+      dummy_walls_(case_.walls, case_.physics),
       monitor_(case_.physics.monitor, case_.boundaries, case_.physics.phases) {
   validate(case_);
   set_up();
@@ -98,6 +101,8 @@ Solver<D>::Solver(Case<D> c, StateReader& in)
   rebuilds_ = in.value<std::uint64_t>();
   reflections_ = in.value<std::uint64_t>();
   peak_particles_ = static_cast<std::size_t>(in.value<std::uint64_t>());
+  crossings_ = in.value<std::uint64_t>();
+  deepest_crossing_ = in.value<double>();
   rebuild_list_at_built_positions();
 }
 
@@ -113,8 +118,13 @@ void Solver<D>::rebuild_list_at_built_positions() {
   std::copy(built_position_.begin(), built_position_.end(), p.position.begin());
   ghosts_.select(p);
   ghosts_.update(p, eos_);  // their positions; the rest is refreshed before the next pass
+  dummy_walls_.append(p);
   grid_.build(p.position.data(), p.size());
   list_.build(grid_, p.position.data(), n, list_radius_);
+  if (dummy_walls_.active()) {
+    dummy_walls_.keep_own_phase(list_, p);
+    dummy_walls_.find_neighbours(grid_, p, list_radius_);
+  }
   std::copy(vec_scratch_.begin(), vec_scratch_.end(), p.position.begin());
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/phase_contour.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/references/hysing2009.hpp"
@@ -182,6 +183,7 @@ class HysingBubble final : public Scene {
                      .heavy_speed = [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * height); }},
                     SurfaceTensionDeclaration{"24.5 (case 1), 1.96 (case 2)",
                                               [](const ParameterSet& p) { return chosen(p).surface_tension; }});
+    declare_wall_model(s);
     return s;
   }
 
@@ -228,6 +230,7 @@ class HysingBubble final : public Scene {
     built.output = common.output;
     built.probes = std::make_unique<HysingProbes>(dx, test_case, benchmark);
     built.extent_keys = {"resolution", "resolution"};  // the benchmark's box, dx = R / resolution
+    apply_wall_model(p, c);
     return built;
   }
 };

@@ -32,6 +32,7 @@
 
 #include "sph/measures/colour_field.hpp"
 #include "common.hpp"
+#include "walls.hpp"
 #include "sph/measures/damped_cosine_fit.hpp"
 #include "sph/references/hydrostatic_column.hpp"
 #include "sph/references/two_layer_waves.hpp"
@@ -164,6 +165,7 @@ class InterfacialWave final : public Scene {
                return 10.0 * std::max(std::sqrt(p.real("g") * H), mode_of(p).max_speed());
              }},
         SurfaceTensionDeclaration{});
+    declare_wall_model(s);
     return s;
   }
 
@@ -230,6 +232,7 @@ class InterfacialWave final : public Scene {
     validate_built(built);  // before the colour field's grid, which needs the same periodic extent
     built.probes = std::make_unique<InterfacialWaveProbes>(
         mode, ColourField(c.physics.kernel, c.physics.h, domain, true), dx, period);
+    apply_wall_model(p, c);
     return built;
   }
 };

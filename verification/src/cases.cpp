@@ -21,6 +21,8 @@ nlohmann::json run_named(const std::string& scene_name, const Overrides& overrid
   options.out_dir = ctx.out_dir / subdir;
   options.threads = ctx.threads;
   options.quiet = ctx.quiet;
+  // A signal ends `sph verify` as a whole (its cases are not resumed), not one case.
+  options.handle_signals = false;
   return run_scene(*scene, p, options);
 }
 

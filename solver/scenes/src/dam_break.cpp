@@ -337,7 +337,7 @@ class DamBreak final : public Scene {
     const double pb = common.background_pressure;
     const double rho_air = tank.air ? c.physics.phases[air].eos.rho0() : 0.0;
     const double thickness = wall_layers(c.physics) * dx;
-    fill_lattice(0.0, tank.length, 0.0, tank.height, dx, [&](double x, double y) {
+    fill_lattice(c.physics, 0.0, tank.length, 0.0, tank.height, dx, [&](double x, double y) {
       const Vec2 at{{x, y}};
       if (geometry.displaces(at, thickness) || geometry.penetration(at) > -0.25 * dx) return;
       const bool in_column = x < tank.column_width && y < 1.0;

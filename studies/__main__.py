@@ -29,6 +29,7 @@ COMMANDS = {
     "surface-tension": ("studies.surface_tension", "numerical surface tension per formulation; physical models"),
     "dam-break": ("studies.dam_break", "dam break with and without air: wall pressures, front vs the data"),
     "viscosity": ("studies.viscosity", "Hysing et al. 2009 benchmark; Reynolds sweep of the rising bubble"),
+    "compare": ("studies.compare", "every formulation x every case: verdict, error, cost"),
     "operators-plot": ("studies.operators_plot", "operator errors against h, from `sph verify --case operators`"),
     "ablation": ("studies.ablation", "formulation x stabiliser set x density ratio: which claim needs which"),
 }

@@ -16,18 +16,31 @@ add_executable(unit_tests
   unit/test_energy.cpp
   unit/test_interface_acceleration.cpp
   unit/test_formulation_terms.cpp
+  unit/test_checkpoint.cpp
 )
 
 
 target_link_libraries(unit_tests PRIVATE sph_core sph_measures sph_scenes sph_run sph_verification Catch2::Catch2 sph_warnings)
 catch_discover_tests(unit_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# One ctest entry per pytest file, so that `ctest -j` runs them side by side.
-file(GLOB pytest_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
-foreach(file ${pytest_files})
-  get_filename_component(stem ${file} NAME_WE)
-  add_test(NAME pytest:${stem}
-    COMMAND ${SPH_PYTHON} -m pytest -q -p no:cacheprovider ${file}
+if(SPH_SANITIZE)
+  # The sanitizer build runs short scenes, faults, a checkpoint cycle and the
+  # input fuzzing with its own binary (the whole suite is the release build's).
+  add_test(NAME sanitized_runs
+    COMMAND ${SPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sanitized.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_fuzz_input.py
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(pytest:${stem} PROPERTIES ENVIRONMENT "SPH_EXE=$<TARGET_FILE:sph>")
-endforeach()
+  set_tests_properties(sanitized_runs PROPERTIES ENVIRONMENT "SPH_EXE=$<TARGET_FILE:sph>;SPH_FUZZ_EXAMPLES=20")
+else()
+  # One ctest entry per pytest file, so that `ctest -j` runs them side by side
+  # (test_sanitized.py is the sanitizer build's).
+  file(GLOB pytest_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  list(REMOVE_ITEM pytest_files ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sanitized.py)
+  foreach(file ${pytest_files})
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME pytest:${stem}
+      COMMAND ${SPH_PYTHON} -m pytest -q -p no:cacheprovider ${file}
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(pytest:${stem} PROPERTIES ENVIRONMENT "SPH_EXE=$<TARGET_FILE:sph>")
+  endforeach()
+endif()

@@ -42,11 +42,10 @@ MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, st
   fluid += 57.0 * 2.0;     // position, velocity, density, pressure, mass, phase: reserved for 2n
   fluid += 4.0 * 2.0;      // id
   fluid += 8.0 * 2.0 * t;  // scene tags
-  fluid += 16.0;           // positions at the last list build
+  fluid += 16.0;           // positions at the last list build (the reorder buffer meanwhile)
   fluid += 24.0 + (c.xsph() ? 16.0 : 0.0);  // rates
-  fluid += 33.0;                            // reordering scratch
   fluid += c.density_reinit != DensityReinit::None ? 8.0 : 0.0;
-  fluid += 8.0;                       // mirror offsets
+  fluid += 4.0;                       // mirror offsets
   fluid += 4.0 + 4.0 * e.neighbours;  // neighbour list
   fluid += c.integrator == "rk4" ? 80.0 : c.integrator == "predictor_corrector" ? 40.0 : 16.0;
   // A frame in memory: its arrays, then the appended blob and the document that holds it.

@@ -10,6 +10,7 @@ struct BenchOptions {
   int steps = 100;
   int repeats = 3;
   std::string formulation = "colagrossi_landrini";
+  bool memory = false;  // also the solver's arrays by owner, in bytes per fluid particle
   // A scene's own case instead (its defaults and `sets`, key=value): the particle
   // count is the scene's, --particles is not used.
   std::string scene;

@@ -114,8 +114,8 @@ void Solver<D>::rebuild_list_at_built_positions() {
   Particles<D>& p = case_.particles;
   const std::size_t n = p.fluid_count;
   p.resize_ghosts(0);
-  vec_scratch_.assign(p.position.begin(), p.position.begin() + n);
-  std::copy(built_position_.begin(), built_position_.end(), p.position.begin());
+  // The fluid at the build's positions for the search, its own back afterwards.
+  std::swap_ranges(built_position_.begin(), built_position_.end(), p.position.begin());
   ghosts_.select(p);
   ghosts_.update(p, eos_);  // their positions; the rest is refreshed before the next pass
   dummy_walls_.append(p);
@@ -125,7 +125,7 @@ void Solver<D>::rebuild_list_at_built_positions() {
     dummy_walls_.keep_own_phase(list_, p);
     dummy_walls_.find_neighbours(grid_, p, list_radius_);
   }
-  std::copy(vec_scratch_.begin(), vec_scratch_.end(), p.position.begin());
+  std::swap_ranges(built_position_.begin(), built_position_.end(), p.position.begin());
 }
 
 // Solver<2> itself is instantiated in solver.cpp; its members defined here, here.

@@ -35,6 +35,8 @@
 #include <memory>
 #include <vector>
 
+#include "sph/memory_use.hpp"
+
 #include "sph/cell_grid.hpp"
 #include "sph/eos.hpp"
 #include "sph/neighbour_list.hpp"
@@ -91,6 +93,10 @@ class DummyWalls {
   std::size_t begin() const { return begin_; }
   std::size_t copies() const { return walls_.size() * phases_; }
   std::size_t near_wall_count() const { return near_.size(); }
+  // The wall particles' own neighbour lists (the walls themselves are the scene's).
+  std::size_t bytes() const {
+    return bytes_of(offset_, source_, near_) + bytes_of(shift_) + bytes_of(near_flag_);
+  }
 
   // Appends the copies after the fluid and mirror particles (positions, masses, phases).
   void append(Particles<D>& p);

@@ -10,10 +10,12 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
 #include "sph/cell_grid.hpp"
+#include "sph/memory_use.hpp"
 
 namespace sph {
 
@@ -88,10 +90,13 @@ class NeighbourList {
   }
 
   std::size_t targets() const { return offset_.empty() ? 0 : offset_.size() - 1; }
-  std::uint32_t begin(std::size_t i) const { return offset_[i]; }
-  std::uint32_t end(std::size_t i) const { return offset_[i + 1]; }
-  const std::uint32_t* entries() const { return entries_.data(); }
+  // The entries of target i, in the cell-sweep order.
+  std::span<const std::uint32_t> neighbours(std::size_t i) const {
+    return {entries_.data() + offset_[i], offset_[i + 1] - offset_[i]};
+  }
+  std::uint32_t count(std::size_t i) const { return offset_[i + 1] - offset_[i]; }
   std::size_t size() const { return entries_.size(); }
+  std::size_t bytes() const { return bytes_of(offset_, entries_) + bytes_of(shifts_); }
   const Vec<D>* shifts() const { return shifts_.data(); }
   bool periodic() const { return periodic_; }
 

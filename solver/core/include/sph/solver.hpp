@@ -23,6 +23,7 @@
 // list build (the list is rebuilt from them without reordering, so every sum
 // runs in the same order), time, step, time step and counters.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -90,6 +91,8 @@ class Solver {
   const DummyWalls<D>& dummy_walls() const { return dummy_walls_; }
   std::uint64_t pair_interactions() const { return pair_interactions_; }
   std::size_t peak_particle_count() const { return peak_particles_; }
+  // The allocated bytes of the solver's arrays, by owner.
+  std::vector<MemoryUse> memory_use() const;
 
   // Advances by min(stable dt, dt_max). Returns false (and sets instability())
   // when the monitor ends the run.
@@ -127,11 +130,6 @@ class Solver {
   std::unique_ptr<Integrator<D>> integrator_;
   bool rates_fresh_ = false;  // all of rates_ belong to the current state
 
-  std::vector<std::uint32_t> permutation_;
-  std::vector<Vec<D>> vec_scratch_;
-  std::vector<double> scalar_scratch_;
-  std::vector<PhaseId> phase_scratch_;
-  std::vector<std::uint32_t> id_scratch_;
   std::vector<double> reinit_density_;
 
   double time_ = 0.0;

@@ -54,8 +54,18 @@ def test_potential_energy_released_and_no_energy_created(runs, formulation):
     assert m["kinetic_energy"] > 0.0
     # Viscosity only dissipates: the kinetic energy gained is less than the potential
     # energy released (measured at t = 1.5: 80% Colagrossi-Landrini, 62% Monaghan).
-    assert m["energy_change"] < 0.0
+    # (energy_change also counts the elastic energy since the energy budget: see below.)
+    assert m["kinetic_energy"] + m["potential_energy"] < 0.0
     assert m["kinetic_energy"] > 0.5 * -m["potential_energy"]
+
+
+@pytest.mark.xfail(strict=True, reason="finding: with the elastic energy counted, kinetic + "
+                   "potential + elastic grows by ~7% of the released potential energy for "
+                   "Colagrossi-Landrini at 1/dx = 30, t = 1.5 (elastic storage 31% of it); "
+                   "not yet explained (the background pressure's p_b (V0 - V) term is a candidate)")
+def test_the_full_energy_budget_does_not_grow(runs):
+    # Viscosity and the artificial terms only take energy out of kinetic + potential + elastic.
+    assert runs["colagrossi_landrini"].metrics["energy_change"] < 0.0
 
 
 def test_periodic_sides_need_a_whole_number_of_wavelengths():

@@ -117,22 +117,19 @@ class StopOnSignals {
     // A second signal ends the process at once (files are written atomically,
     // so the previous checkpoint stays intact).
     a.sa_flags = SA_RESTART | SA_RESETHAND;
-    sigaction(SIGINT, &a, &old_int_);
-    sigaction(SIGTERM, &a, &old_term_);
+    sigaction(SIGINT, &a, nullptr);
+    sigaction(SIGTERM, &a, nullptr);
   }
-  ~StopOnSignals() {
-    if (!on_) return;
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
+  // The handlers stay installed after the run: a signal that lands between the last
+  // step and the exit then finds a finished run (exit 0, its summary written) instead of
+  // killing the process with nothing said (seen by test_checkpoint on quick runs).
+  ~StopOnSignals() = default;
   StopOnSignals(const StopOnSignals&) = delete;
   StopOnSignals& operator=(const StopOnSignals&) = delete;
   int signal() const { return on_ ? static_cast<int>(stop_signal) : 0; }
 
  private:
   bool on_;
-  struct sigaction old_int_ {
-  }, old_term_{};
 };
 
 std::string signal_name(int signal) {

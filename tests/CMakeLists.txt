@@ -5,6 +5,7 @@ add_executable(unit_tests
   unit/main.cpp
   unit/test_kernel.cpp
   unit/test_cell_grid.cpp
+  unit/test_neighbour_list.cpp
   unit/test_formulations.cpp
   unit/test_solver.cpp
   unit/test_periodic.cpp

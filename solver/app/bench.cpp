@@ -48,6 +48,7 @@ ParameterSet bench_case(int particles, const BenchOptions& o, const Scene*& scen
     const int resolution = 2 * static_cast<int>(std::lround(0.5 * std::sqrt(static_cast<double>(particles))));
     sets = {fmt::format("resolution={}", resolution), std::string("formulation=") + o.formulation,
             std::string("density_ratio=0.5"), std::string("artificial_viscosity_alpha=0.02")};
+    sets.insert(sets.end(), o.sets.begin(), o.sets.end());  // the user's, over the bench's
   } else {
     scene = find_scene(o.scene);
     if (!scene) throw InputError(fmt::format("--scene: unknown scene '{}'", o.scene));

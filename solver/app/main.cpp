@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", bench_options.json, "one JSON document on stdout instead of the table");
   bench->add_option("--scene", bench_options.scene,
                     "time this scene's own case (its defaults and --set) instead of the hydrostatic one");
-  bench->add_option("--set", bench_options.sets, "with --scene: override a parameter, key=value");
+  bench->add_option("--set", bench_options.sets, "override a parameter of the case timed (the hydrostatic one or --scene), key=value");
 
   try {
     app.parse(argc, argv);

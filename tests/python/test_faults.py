@@ -93,21 +93,24 @@ def child_usage(argv):
     return usage
 
 
-@pytest.mark.parametrize("formulation", ["colagrossi_landrini", "rezavand_riemann"])
-def test_the_memory_estimate_bounds_real_runs(sph, tmp_path, formulation):
+@pytest.mark.parametrize("formulation,storage", [("colagrossi_landrini", "indices"),
+                                                  ("colagrossi_landrini", "compact"),
+                                                  ("rezavand_riemann", "indices")])
+def test_the_memory_estimate_bounds_real_runs(sph, tmp_path, formulation, storage):
     # The estimate refuses a case that cannot fit, so it must not be below what a
     # run really holds, and it must not refuse much that fits: between the
     # measured growth of the peak memory from n1 to n2 particles and 3 times it
     # (fixed costs cancel in the difference). Frames on: a frame in memory is the
     # largest transient. rezavand_riemann: the number densities and the light
-    # phase's shift that some formulations add.
+    # phase's shift that some formulations add. compact: the one-byte neighbour list.
     exe = sph_path()
     rss, estimate = [], []
     for resolution in (100, 300):
         out = tmp_path / str(resolution)
         argv = [exe, "run", "--scene", "hydrostatic", "--set", f"resolution={resolution}",
                 "--set", "t_end=0.004", "--set", "output.frame_interval=0.004",
-                "--set", f"formulation={formulation}", "--out", str(out), "--quiet", "--threads", "1"]
+                "--set", f"formulation={formulation}", "--set", f"neighbour_list={storage}",
+                "--out", str(out), "--quiet", "--threads", "1"]
         rss.append(child_usage(argv).ru_maxrss * 1024)
         summary = json.loads((out / "summary.json").read_text())
         assert summary["status"] == "completed"

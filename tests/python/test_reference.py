@@ -30,12 +30,16 @@ def recorded_isa() -> list[str]:
     return json.loads((REFERENCE / "isa.json").read_text())["isa"]
 
 
+# neighbour_list = compact stores the same entries in the same order in fewer bytes, so
+# it must reproduce every reference (recorded with the default, indices) bitwise too.
+@pytest.mark.parametrize("storage", ["indices", "compact"])
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_reference_output_is_reproduced_bitwise(sph, tmp_path, name):
+def test_reference_output_is_reproduced_bitwise(sph, tmp_path, name, storage):
     if isa() != recorded_isa():
         pytest.skip(f"references recorded on {recorded_isa()}, this machine has {isa()}")
     stored = REFERENCE / name
-    sph("run", stored / "scene.toml", "--out", tmp_path, "--quiet", "--threads", "2")
+    sph("run", stored / "scene.toml", "--set", f"neighbour_list={storage}", "--out", tmp_path,
+        "--quiet", "--threads", "2")
     assert (tmp_path / "diagnostics.csv").read_text() == (stored / "diagnostics.csv").read_text()
     assert final_frame_digest(tmp_path) == (stored / "final_frame.sha256").read_text().strip()
 

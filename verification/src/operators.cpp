@@ -207,9 +207,10 @@ ParticleSet::ParticleSet(const SetSpec& spec) : spec_(spec) {
   number_density_.assign(particles_.size(), 1.0 / (dx * dx));
   with_kernel(spec.kernel, [&](auto k) {
     const KernelEvaluator<decltype(k), 2> W(h());
+    auto neighbours_of = all.reader();
     for (std::size_t i = 0; i < framed; ++i) {
       double s = 0.0;
-      for (const std::uint32_t entry : all.neighbours(i))
+      for (const std::uint32_t entry : neighbours_of(i))
         s += W.value(norm(particles_.position[i] - particles_.position[NeighbourList<2>::index(entry)]));
       number_density_[i] = s;
     }
@@ -290,14 +291,15 @@ void sum_terms(const ParticleSet& set, const OperatorWeights& weights, Estimate&
   std::vector<double> volume_of(p.size());  // V_j = m_j/rho_j, for the Laplacian's magnitude
   for (std::size_t j = 0; j < p.size(); ++j) volume_of[j] = p.mass[j] / p.density[j];
   const std::vector<double>& sigma = set.number_density();
-#pragma omp parallel for schedule(static, 256)
+  auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < set.targets(); ++i) {
     const double rho_i = p.density[i];
     const Vec2 xi = p.position[i], ui = p.velocity[i];
     const double fi = p.pressure[i];  // f for the gradient (the solver is not called), p otherwise
     Vec2 gradient{};
     double magnitude = 0.0;
-    const auto neighbours = list.neighbours(i);
+    const auto neighbours = neighbours_of(i);
     for (const std::uint32_t entry : neighbours) {
       const std::uint32_t j = NeighbourList<2>::index(entry);  // no periodic shifts
       const Vec2 d = xi - p.position[j];

@@ -112,7 +112,7 @@ void Solver<D>::rebuild_list_at_built_positions() {
   ghosts_.update(p, eos_);  // their positions; the rest is refreshed before the next pass
   dummy_walls_.append(p);
   grid_.build(p.position.data(), p.size());
-  list_.build(grid_, p.position.data(), n, list_radius_);
+  list_.build(grid_, p.position.data(), n, list_radius_, case_.physics.neighbour_storage);
   if (dummy_walls_.active()) {
     dummy_walls_.keep_own_phase(list_, p);
     dummy_walls_.find_neighbours(grid_, p, list_radius_);

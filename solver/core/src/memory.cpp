@@ -46,7 +46,15 @@ MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, st
   fluid += 24.0 + (c.xsph() ? 16.0 : 0.0);  // rates
   fluid += c.density_reinit != DensityReinit::None ? 8.0 : 0.0;
   fluid += 4.0;                       // mirror offsets
-  fluid += 4.0 + 4.0 * e.neighbours;  // neighbour list
+  if (c.neighbour_storage == NeighbourStorage::compact) {
+    // Offset, cell and the grid's order (4 bytes each), a count per row range, then one
+    // position per entry: a byte while a row of three cells, ~3 (r/dx)^2 particles with a
+    // third more for compression, stays below 256.
+    const double row = 3.0 * std::pow(list_radius(c) / c.dx, 2) * 4.0 / 3.0;
+    fluid += 12.0 + 3.0 + (row < 256.0 ? 1.0 : 2.0) * e.neighbours;
+  } else {
+    fluid += 4.0 + 4.0 * e.neighbours;  // neighbour list
+  }
   fluid += c.integrator == "rk4" ? 80.0 : c.integrator == "predictor_corrector" ? 40.0 : 16.0;
   // A frame in memory: its arrays, then the appended blob and the document that holds it.
   fluid += 80.0 + 8.0 * t + 17.0 + 2.0 * (121.0 + 8.0 * t);

@@ -21,7 +21,8 @@ void reinitialise_with(const PhysicsConfig<D>& config, const NeighbourContext<D>
   using Vector = Eigen::Matrix<double, D + 1, 1>;
   out.resize(p.fluid_count);
 
-#pragma omp parallel for schedule(static, 256)
+  auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     const PhaseId phase_i = p.phase[i];
     double mass_sum = 0.0, volume_sum = 0.0;
@@ -38,7 +39,7 @@ void reinitialise_with(const PhysicsConfig<D>& config, const NeighbourContext<D>
         beta = A.inverse().col(0);
         mass_sum = 0.0;
       }
-      for (const std::uint32_t entry : list.neighbours(i)) {
+      for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if (p.phase[j] != phase_i) continue;
         const Vec<D> d = p.position[i] - p.position[j] - list.shifts()[NeighbourList<D>::code(entry)];

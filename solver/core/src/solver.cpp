@@ -283,7 +283,7 @@ void Solver<D>::rebuild() {
   dummy_walls_.append(p);
   peak_particles_ = std::max(peak_particles_, p.size());
   grid_.build(p.position.data(), p.size());
-  list_.build(grid_, p.position.data(), p.fluid_count, list_radius_);
+  list_.build(grid_, p.position.data(), p.fluid_count, list_radius_, case_.physics.neighbour_storage);
   if (dummy_walls_.active()) {
     dummy_walls_.keep_own_phase(list_, p);
     dummy_walls_.find_neighbours(grid_, p, list_radius_);

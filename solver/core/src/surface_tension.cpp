@@ -43,10 +43,11 @@ class Cohesion final : public SurfaceTension<D> {
     const NeighbourList<D>& list = context.neighbours;
     const double support2 = kernel_.support2();
     // a_i += 2 a_k sum_{j same phase} m_j grad W(r_ij, H): attraction towards j.
-#pragma omp parallel for schedule(static, 256)
+    auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
     for (std::size_t i = 0; i < p.fluid_count; ++i) {
       Vec<D> sum{};
-      for (const std::uint32_t entry : list.neighbours(i)) {
+      for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if (p.phase[j] != p.phase[i]) continue;
         Vec<D> d = p.position[i] - p.position[j];

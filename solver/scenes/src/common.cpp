@@ -94,6 +94,10 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
                                    i.evaluations_per_step, i.evaluations_per_step > 1 ? "s" : "");
   integrator_help.pop_back();
   s.choice("integrator", "verlet", integrator_names(), integrator_help);
+  s.choice("neighbour_list", "indices", {"indices", "compact"},
+           "neighbour-list storage, the same neighbours in the same order (results bitwise "
+           "equal): indices (4 bytes an entry, fastest) or compact (1 byte an entry, about 100 "
+           "bytes a particle less, about a fifth slower: docs/performance.md)");
   s.real("cfl", d.cfl, "-", "acoustic Courant number: dt <= cfl h / max(c + |u|)")
       .above(0.0)
       .at_most(2.0);
@@ -242,6 +246,8 @@ CommonParameters CommonParameters::read(const ParameterSet& p) {
   c.h_over_dx = p.real("h_over_dx");
   c.integrator = p.string("integrator");
   c.cfl = p.real("cfl");
+  c.neighbour_storage = p.string("neighbour_list") == "compact" ? NeighbourStorage::compact
+                                                                : NeighbourStorage::indices;
   c.artificial_viscosity_alpha = p.real("artificial_viscosity_alpha");
   c.artificial_viscosity_beta = p.real("artificial_viscosity_beta");
   c.xsph_epsilon = p.real("xsph_epsilon");
@@ -298,6 +304,7 @@ PhysicsConfig<2> CommonParameters::physics(double dx, double rho_heavy) const {
   c.interface_epsilon = interface_epsilon;
   c.density_reinit = density_reinit;
   c.density_reinit_interval = density_reinit_interval;
+  c.neighbour_storage = neighbour_storage;
   c.surface_tension = surface_tension;
   c.surface_tension_model = surface_tension_model;
   c.monitor = monitor;

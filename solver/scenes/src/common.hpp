@@ -82,6 +82,7 @@ struct CommonParameters {
   double h_over_dx = 1.5;
   std::string integrator;
   double cfl = 0.25;
+  NeighbourStorage neighbour_storage = NeighbourStorage::indices;
   double artificial_viscosity_alpha = 0.0, artificial_viscosity_beta = 0.0;
   double xsph_epsilon = 0.0;
   double density_diffusion = 0.0;   // delta-SPH delta; 0 = off

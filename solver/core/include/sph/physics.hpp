@@ -10,6 +10,7 @@
 
 #include "sph/eos.hpp"
 #include "sph/kernel.hpp"
+#include "sph/neighbour_storage.hpp"
 #include "sph/vec.hpp"
 
 namespace sph {
@@ -66,6 +67,7 @@ struct PhysicsConfig {
 
   MonitorBounds monitor;
   double neighbour_skin = 0.2;              // list radius = support + skin * h
+  NeighbourStorage neighbour_storage = NeighbourStorage::indices;  // bitwise the same results
 
   bool artificial_viscosity() const {
     return artificial_viscosity_alpha != 0.0 || artificial_viscosity_beta != 0.0;

@@ -48,11 +48,12 @@ class Csf final : public SurfaceTension<D> {
     };
 
     // Pass 1: n_i = sum_j (c_j - c_i) V_j grad W_ij; only pairs across the interface count.
-#pragma omp parallel for schedule(static, 256)
+    auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
     for (std::size_t i = 0; i < fluid; ++i) {
       const bool colour_i = p.phase[i] == 0;
       Vec<D> n{};
-      for (const std::uint32_t entry : list.neighbours(i)) {
+      for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if ((p.phase[j] == 0) == colour_i) continue;
         const Vec<D> d = separation(i, entry);
@@ -92,11 +93,11 @@ class Csf final : public SurfaceTension<D> {
 
     // Pass 2: a_i += -scale(rho_i) sum_j w_j (T~_i + T~_j) . grad W_ij (eqs. 8 / 11 with -T for p
     // I).
-#pragma omp parallel for schedule(static, 256)
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
     for (std::size_t i = 0; i < fluid; ++i) {
       const Tensor& Ti = stress_[i];
       Vec<D> sum{};
-      for (const std::uint32_t entry : list.neighbours(i)) {
+      for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         const Vec<D> d = separation(i, entry);
         const double r2 = norm2(d);

@@ -134,10 +134,11 @@ void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourCo
   const Particles<D>& p = context.particles;
   const NeighbourList<D>& list = context.neighbours;
   sigma.resize(p.size());
-#pragma omp parallel for schedule(static, 256)
+  auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     double s = 0.0;
-    for (const std::uint32_t entry : list.neighbours(i)) {
+    for (const std::uint32_t entry : neighbours_of(i)) {
       const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
       s += state.kernel_.value(std::sqrt(norm2(d)));  // 0 beyond the support
     }
@@ -163,12 +164,13 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
   std::vector<Vec<D>>& g = state.density_gradient_;
   g.assign(p.size(), Vec<D>{});
   const auto& kernel = state.kernel_;
-#pragma omp parallel for schedule(static, 256)
+  auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     const double phase_i = src[i].phase, rho_i = src[i].rho;
     const double x0 = src[i].x[0], x1 = src[i].x[1];
     double a00 = 0.0, a01 = 0.0, a11 = 0.0, b0 = 0.0, b1 = 0.0;
-    const std::span<const std::uint32_t> neighbours = list.neighbours(i);
+    const std::span<const std::uint32_t> neighbours = neighbours_of(i);
     const std::uint32_t* entries = neighbours.data();
     const std::uint32_t last = static_cast<std::uint32_t>(neighbours.size());
 #pragma omp simd reduction(+ : a00, a01, a11, b0, b1)
@@ -189,10 +191,14 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
       b0 += c * d0;
       b1 += c * d1;
     }
-    const double det = a00 * a11 - a01 * a01;
-    if (std::abs(det) > 1e-6 * std::abs(a00 * a11)) {
-      g[i][0] = (a11 * b0 - a01 * b1) / det;
-      g[i][1] = (a00 * b1 - a01 * b0) / det;
+    // The fused multiply-adds are written out: left to the compiler, which products it
+    // fuses depends on the code around (it changed with the neighbour-list reader), and
+    // with it the last bit of g.
+    const double a00a11 = a00 * a11;
+    const double det = std::fma(-a01, a01, a00a11);
+    if (std::abs(det) > 1e-6 * std::abs(a00a11)) {
+      g[i][0] = std::fma(a11, b0, -(a01 * b1)) / det;
+      g[i][1] = std::fma(a00, b1, -(a01 * b0)) / det;
     }
   }
   if (!context.ghosts) return;
@@ -286,7 +292,8 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   const auto& diffusion_term = state.diffusion_;
   std::uint64_t pairs = 0;
 
-#pragma omp parallel for schedule(static, 256) reduction(+ : pairs)
+  auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) reduction(+ : pairs) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < fluid; ++i) {
     Target ti;
     for (int a = 0; a < D; ++a) {
@@ -313,7 +320,7 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     double dv0 = 0.0, dv1 = 0.0, dv2 = 0.0;  // viscous
     double xs0 = 0.0, xs1 = 0.0, xs2 = 0.0;  // XSPH
     std::uint64_t pairs_i = 0;
-    const std::span<const std::uint32_t> neighbours = list.neighbours(i);
+    const std::span<const std::uint32_t> neighbours = neighbours_of(i);
     const std::uint32_t* entries = neighbours.data();
     const std::uint32_t first = 0, last = static_cast<std::uint32_t>(neighbours.size());
 
@@ -401,12 +408,13 @@ void light_phase_shift_pass(LoopState<D, Kernel, F>& state, const NeighbourConte
     if (state.eos_[k].rho0() < state.heaviest_)
       factor[k] = dt * dt * 10.0 * state.eos_[k].rho0() * speed2[k];
   shift.assign(p.fluid_count, Vec<D>{});
-#pragma omp parallel for schedule(static, 256)
+  auto neighbours_of = list.reader();
+#pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     const double f = factor[p.phase[i]];
     if (f == 0.0) continue;
     Vec<D> sum{};
-    for (const std::uint32_t entry : list.neighbours(i)) {
+    for (const std::uint32_t entry : neighbours_of(i)) {
       const std::uint32_t j = NeighbourList<D>::index(entry);
       const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
       sum += (state.kernel_.gradient_factor(std::sqrt(norm2(d))) * p.mass[j] / p.density[j]) * d;

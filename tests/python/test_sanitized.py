@@ -37,6 +37,12 @@ RUNS = {
     "hysing_bubble": ["--scene", "hysing_bubble", "--set", "resolution=4", "--set", "t_end=0.1"],
     "hydrostatic_density_diffusion": ["--scene", "hydrostatic", "--set", "resolution=8", "--set", "t_end=0.2",
                                       "--set", "density_diffusion=0.1"],
+    # The one-byte neighbour list: periodic shifts, and keep_if through the two-phase dummy walls.
+    "rayleigh_taylor_periodic_compact_list": ["--scene", "rayleigh_taylor", "--set", "resolution=14",
+                                              "--set", "t_end=0.1", "--set", "side_walls=periodic",
+                                              "--set", "neighbour_list=compact"],
+    "dam_break_air_dummy_compact_list": ["--scene", "dam_break", "--set", "resolution=8", "--set", "t_end=0.1",
+                                         "--set", "neighbour_list=compact"],
     **{f"rising_bubble_{name}": ["--scene", "rising_bubble", "--set", "resolution=4", "--set", "t_end=0.1",
                                  "--set", "density_ratio=0.1", "--set", f"formulation={name}"]
        for name in ("hu_adams", "grenier", "rezavand_riemann")},

@@ -97,7 +97,7 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
   s.choice("neighbour_list", "indices", {"indices", "compact"},
            "neighbour-list storage, the same neighbours in the same order (results bitwise "
            "equal): indices (4 bytes an entry, fastest) or compact (1 byte an entry, about 100 "
-           "bytes a particle less, about a fifth slower: docs/performance.md)");
+           "bytes a particle less, about a sixth slower: docs/performance.md)");
   s.real("cfl", d.cfl, "-", "acoustic Courant number: dt <= cfl h / max(c + |u|)")
       .above(0.0)
       .at_most(2.0);

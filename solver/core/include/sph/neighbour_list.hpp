@@ -42,7 +42,7 @@ class NeighbourList {
   class Reader {
    public:
     explicit Reader(const NeighbourList& list)
-        : list_(&list), buffer_(list.compact() ? list.max_count_ : 0) {}
+        : list_(&list), buffer_(list.compact() ? list.max_count_ + chunk : 0) {}
     std::span<const std::uint32_t> operator()(std::size_t i) {
       if (!list_->compact())
         return {list_->entries_.data() + list_->offset_[i], list_->offset_[i + 1] - list_->offset_[i]};
@@ -67,6 +67,7 @@ class NeighbourList {
     const std::uint32_t* order = grid.order().data();
     if (compact()) {
       order_.assign(grid.order().begin(), grid.order().end());
+      order_.resize(order_.size() + 256, 0);  // a chunk's positions past its count stay inside
       make_range_table(grid);
       cell_of_target_.resize(targets);
       for (std::size_t cell = 0; cell < grid.cell_count(); ++cell)
@@ -86,7 +87,7 @@ class NeighbourList {
           offset_[i + 1] = static_cast<std::uint32_t>(next);
         }
         if (compact())
-          stream_.resize(offset_[targets]);
+          stream_.resize(offset_[targets] + chunk);  // a chunk may read past the last entry
         else
           entries_.resize(offset_[targets]);
       }
@@ -187,7 +188,7 @@ class NeighbourList {
       entry_count_ += kept;
     }
     if (!offset_.empty()) offset_.back() = out;
-    stream_.resize(out);
+    stream_.resize(out + chunk);
   }
 
   std::size_t targets() const { return offset_.empty() ? 0 : offset_.size() - 1; }
@@ -206,9 +207,17 @@ class NeighbourList {
   static std::uint32_t code(std::uint32_t entry) { return entry >> index_bits; }
 
  private:
+  static constexpr std::uint32_t scattered = UINT32_MAX;
+  // One-byte entries are decoded a fixed chunk at a time, whatever the range's count: a
+  // loop of fixed length vectorises whole, where one of ~11 (a row's share) runs scalar.
+  // The positions past the count are decoded too and overwritten by the next range's.
+  static constexpr std::uint32_t chunk = 32;
   struct Range {
     std::uint32_t begin;  // into order_
     std::uint32_t code;   // the periodic shift's code, already in the entry's high bits
+    // Where the range's particles are consecutive indices (no mirror or wall particle in
+    // its cells), the first of them: an entry is then first + position, without order_.
+    std::uint32_t first;  // or `scattered`
   };
 
   // One table of ranges for every cell: its targets all sweep the same ones. The entry
@@ -223,7 +232,12 @@ class NeighbourList {
       if (grid.cell_begin(cell) == grid.cell_end(cell)) continue;
       const int n = grid.neighbour_ranges(cell, ranges);
       for (int r = 0; r < n; ++r) {
-        ranges_.push_back({ranges[r].begin, shift_code(ranges[r].shift) << index_bits});
+        const std::uint32_t* order = order_.data();
+        bool consecutive = true;
+        for (std::uint32_t q = ranges[r].begin + 1; q < ranges[r].end && consecutive; ++q)
+          consecutive = order[q] == order[q - 1] + 1;
+        ranges_.push_back({ranges[r].begin, shift_code(ranges[r].shift) << index_bits,
+                           consecutive ? order[ranges[r].begin] : scattered});
         longest = std::max(longest, ranges[r].end - ranges[r].begin);
       }
     }
@@ -261,8 +275,8 @@ class NeighbourList {
     return v;
   }
 
-  // Not inlined into the passes: their loops keep the code (and the rounding) they have
-  // with the index storage, and build faster.
+  // Not inlined into the passes: their loops keep the code they have with the index
+  // storage (measured: inlining it gains nothing), and build faster.
   [[gnu::noinline]] std::uint32_t decode(std::size_t i, std::uint32_t* out) const {
     switch (width_) {
       case 1: return decode_as<std::uint8_t>(i, out);
@@ -277,14 +291,41 @@ class NeighbourList {
     const Range* range = ranges_.data() + cell_first_range_[c];
     const int n = static_cast<int>(cell_first_range_[c + 1] - cell_first_range_[c]);
     std::uint32_t k = 0;
+    if constexpr (sizeof(T) == 1) {
+      for (int r = 0; r < n; ++r) {
+        const std::uint32_t count = s[r];
+        const std::uint32_t code = range[r].code;
+        const std::uint8_t* in = s + n + k;
+        std::uint32_t* o = out + k;
+        const std::uint32_t first = range[r].first;
+        const std::uint32_t* base = order_.data() + range[r].begin;
+        for (std::uint32_t e0 = 0; e0 < count; e0 += chunk) {
+          if (first != scattered) {
+#pragma omp simd
+            for (std::uint32_t e = 0; e < chunk; ++e) o[e0 + e] = ((first | code) + in[e0 + e]);
+          } else {
+#pragma omp simd
+            for (std::uint32_t e = 0; e < chunk; ++e) o[e0 + e] = base[in[e0 + e]] | code;
+          }
+        }
+        k += count;
+      }
+      return k;
+    }
     for (int r = 0; r < n; ++r) {
       const std::uint32_t count = load_as<T>(s, r);
-      const std::uint32_t* base = order_.data() + range[r].begin;
       const std::uint32_t code = range[r].code;
       const std::uint8_t* in = s + (n + k) * sizeof(T);
       std::uint32_t* o = out + k;
+      if (range[r].first != scattered) {
+        const std::uint32_t first = range[r].first | code;  // first + position < 2^27
 #pragma omp simd
-      for (std::uint32_t e = 0; e < count; ++e) o[e] = base[load_as<T>(in, e)] | code;
+        for (std::uint32_t e = 0; e < count; ++e) o[e] = first + load_as<T>(in, e);
+      } else {
+        const std::uint32_t* base = order_.data() + range[r].begin;
+#pragma omp simd
+        for (std::uint32_t e = 0; e < count; ++e) o[e] = base[load_as<T>(in, e)] | code;
+      }
       k += count;
     }
     return k;

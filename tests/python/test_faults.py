@@ -103,6 +103,8 @@ def test_the_memory_estimate_bounds_real_runs(sph, tmp_path, formulation, storag
     # (fixed costs cancel in the difference). Frames on: a frame in memory is the
     # largest transient. rezavand_riemann: the number densities and the light
     # phase's shift that some formulations add. compact: the one-byte neighbour list.
+    # The peak is the run's own (VmHWM, summary.json): a child's ru_maxrss also counts the
+    # pytest process it was forked from, which made this test fail after others had grown it.
     exe = sph_path()
     rss, estimate = [], []
     for resolution in (100, 300):
@@ -111,9 +113,10 @@ def test_the_memory_estimate_bounds_real_runs(sph, tmp_path, formulation, storag
                 "--set", "t_end=0.004", "--set", "output.frame_interval=0.004",
                 "--set", f"formulation={formulation}", "--set", f"neighbour_list={storage}",
                 "--out", str(out), "--quiet", "--threads", "1"]
-        rss.append(child_usage(argv).ru_maxrss * 1024)
+        child_usage(argv)
         summary = json.loads((out / "summary.json").read_text())
         assert summary["status"] == "completed"
+        rss.append(summary["peak_resident_bytes"])
         estimate.append(summary["memory_estimate_bytes"])
     grown, estimated = rss[1] - rss[0], estimate[1] - estimate[0]
     assert grown > 0

@@ -77,6 +77,19 @@ double ghost_bound(const PhysicsConfig<2>& c, double lx, double ly) {
   return (2.0 * (lx + ly) * r + 4.0 * r * r) / (c.dx * c.dx);
 }
 
+double peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0.0;
+      return status >> kib ? kib * 1024.0 : -1.0;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return -1.0;
+}
+
 double machine_memory_bytes() {
   double bytes = std::numeric_limits<double>::infinity();
   std::ifstream meminfo("/proc/meminfo");

@@ -533,6 +533,7 @@ RunOutcome run(const Scene& scene, const ParameterSet& parameters, const RunOpti
       {"memory_estimate_bytes", memory_estimate},
       {"metrics", metrics},
   };
+  if (const double peak = peak_resident_bytes(); peak >= 0.0) summary["peak_resident_bytes"] = peak;
   if (solver) {
     const auto& cfg = solver->physics();
     const auto& limits = solver->limit_counts();

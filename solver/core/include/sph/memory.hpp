@@ -41,6 +41,11 @@ std::string memory_shortfall(const PhysicsConfig<2>& config, double fluid, doubl
 // or an address-space / data rlimit says so.
 double machine_memory_bytes();
 
+// The peak resident set of this process since its exec (VmHWM of /proc/self/status),
+// or -1 where that is not available. Unlike getrusage's ru_maxrss it does not include
+// the memory of the process that forked this one.
+double peak_resident_bytes();
+
 // "23.5 GiB", "420 TiB": for messages.
 std::string format_bytes(double bytes);
 

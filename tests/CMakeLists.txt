@@ -12,6 +12,7 @@ add_executable(unit_tests
   unit/test_operators.cpp
   unit/test_phase_contour.cpp
   unit/test_surface_tension.cpp
+  unit/test_viscous_stress.cpp
   unit/test_registry.cpp
   unit/test_reinitialisation.cpp
   unit/test_energy.cpp

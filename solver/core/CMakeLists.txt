@@ -81,6 +81,7 @@ add_library(sph_core
   src/checkpoint.cpp
   src/memory.cpp
   src/surface_tension.cpp
+  src/viscous_stress.cpp
   src/dummy_walls.cpp
   src/wall_geometry.cpp
 )

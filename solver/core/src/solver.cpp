@@ -53,6 +53,10 @@ void Solver<D>::validate(const Case<D>& c) {
     throw CaseError(
         "surface_tension_model", -1,
         fmt::format("csf has no form for formulation '{}' (use cohesion)", cfg.formulation));
+  if (cfg.full_viscous_stress() && !c.walls.empty())
+    throw CaseError("viscous_stress", -1,
+                    "full needs mirror walls (wall_model = mirror): dummy wall particles carry no "
+                    "velocity gradient");
   if (!(cfg.neighbour_skin >= 0.0)) throw CaseError("", -1, "the neighbour skin must be >= 0");
   // What only the pair loop's factory knows (a kernel not built into this binary, density
   // diffusion with a summed density); its messages start with the key. The loop object is
@@ -145,6 +149,7 @@ void Solver<D>::set_up() {
   traits_ = formulation(cfg.formulation).traits;
   integrator_ = integrator(cfg.integrator).make();
   surface_tension_ = make_surface_tension(cfg);
+  viscous_stress_ = make_viscous_stress_term(cfg);
   // Room for mirror particles up to a quarter of the fluid, and the dummy walls' copies;
   // more reallocate once.
   p.reserve(p.fluid_count + p.fluid_count / 4 + 64 + dummy_walls_.copies());
@@ -215,6 +220,10 @@ void Solver<D>::evaluate(RatePart part) {
   {
     const PartTimer timer(profile_[StepPart::PairLoop]);
     forces_->evaluate(context, rates_, part);
+  }
+  if (viscous_stress_ && part != RatePart::Continuity) {
+    const PartTimer timer(profile_[StepPart::PairLoop]);
+    viscous_stress_->add(context, ghosts_, rates_);
   }
   if (surface_tension_ && part != RatePart::Continuity) {
     const PartTimer timer(profile_[StepPart::SurfaceTension]);
@@ -484,6 +493,7 @@ std::vector<MemoryUse> Solver<D>::memory_use() const {
       {"number density, light-phase shift, re-initialisation",
        bytes_of(number_density_, reinit_density_) + bytes_of(shift_)},
       {"surface tension", surface_tension_ ? surface_tension_->bytes() : 0},
+      {"full viscous stress", viscous_stress_ ? viscous_stress_->bytes() : 0},
   };
 }
 

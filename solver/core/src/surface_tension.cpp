@@ -50,8 +50,7 @@ class Cohesion final : public SurfaceTension<D> {
       for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if (p.phase[j] != p.phase[i]) continue;
-        Vec<D> d = p.position[i] - p.position[j];
-        if constexpr (Periodic) d -= list.shifts()[NeighbourList<D>::code(entry)];
+        const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
         sum += (p.mass[j] * kernel_.gradient_factor(std::sqrt(r2))) * d;

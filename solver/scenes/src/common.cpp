@@ -239,6 +239,13 @@ void declare_physics(ParameterSchema& s, const EosDeclaration& eos,
   declare_monitor(s);
 }
 
+void declare_viscous_stress(ParameterSchema& s) {
+  s.choice("viscous_stress", "laplacian", {"laplacian", "full"},
+           "laplacian: the pair viscosity's div(mu grad u) (Morris et al. 1997); full: plus "
+           "div(mu (grad u^T - (div u) I)), the Newtonian stress's part that acts where mu "
+           "jumps (two passes; mirror walls only; docs/theory.md)");
+}
+
 CommonParameters CommonParameters::read(const ParameterSet& p) {
   CommonParameters c;
   c.formulation = p.string("formulation");
@@ -282,6 +289,8 @@ CommonParameters CommonParameters::read(const ParameterSet& p) {
                                   ? SurfaceTensionModel::Cohesion
                                   : SurfaceTensionModel::Csf;
   }
+  if (p.has("viscous_stress") && p.string("viscous_stress") == "full")
+    c.viscous_stress = ViscousStressForm::Full;
   c.monitor.max_speed = p.real("monitor.max_speed");
   c.monitor.max_mach = p.real("monitor.max_mach");
   c.monitor.max_density_deviation = p.real("monitor.max_density_deviation");
@@ -307,6 +316,7 @@ PhysicsConfig<2> CommonParameters::physics(double dx, double rho_heavy) const {
   c.neighbour_storage = neighbour_storage;
   c.surface_tension = surface_tension;
   c.surface_tension_model = surface_tension_model;
+  c.viscous_stress = viscous_stress;
   c.monitor = monitor;
   c.phases = {
       Phase{"heavy", Eos(rho_heavy, sound_speed_heavy, gamma_heavy, background_pressure)},

@@ -75,6 +75,9 @@ void declare_physics(
     ParameterSchema& schema, const EosDeclaration& eos,
     const std::optional<SurfaceTensionDeclaration>& surface_tension = std::nullopt);
 
+// viscous_stress, for scenes with a laminar viscosity (PhysicsConfig::viscous_stress).
+void declare_viscous_stress(ParameterSchema& schema);
+
 // Every shared parameter, typed.
 struct CommonParameters {
   std::string formulation;
@@ -96,6 +99,7 @@ struct CommonParameters {
   double sound_speed_heavy = 0.0, sound_speed_light = 0.0;
   double background_pressure = 0.0;
 
+  ViscousStressForm viscous_stress = ViscousStressForm::Laplacian;  // where the scene is viscous
   double surface_tension = 0.0;  // 0 where the scene has none
   SurfaceTensionModel surface_tension_model = SurfaceTensionModel::Csf;
 

@@ -183,6 +183,7 @@ class HysingBubble final : public Scene {
                      .heavy_speed = [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * height); }},
                     SurfaceTensionDeclaration{"24.5 (case 1), 1.96 (case 2)",
                                               [](const ParameterSet& p) { return chosen(p).surface_tension; }});
+    declare_viscous_stress(s);
     declare_wall_model(s);
     return s;
   }

@@ -165,6 +165,7 @@ class InterfacialWave final : public Scene {
                return 10.0 * std::max(std::sqrt(p.real("g") * H), mode_of(p).max_speed());
              }},
         SurfaceTensionDeclaration{});
+    declare_viscous_stress(s);
     declare_wall_model(s);
     return s;
   }

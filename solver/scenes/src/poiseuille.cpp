@@ -146,6 +146,7 @@ class Poiseuille final : public Scene {
                         .heavy_speed_rule = "10 u_max: density varies by about 1%",
                         .heavy_speed = [](const ParameterSet&) { return 10.0 * u_max; },
                         .gamma_light = 7.0});
+    declare_viscous_stress(s);
     declare_wall_model(s, "dummy");
     return s;
   }

@@ -196,6 +196,7 @@ class RayleighTaylor final : public Scene {
                         .gamma_light = 7.0});
     // The wall's own velocity in the divergence: with the reflected one, the shear along the
     // side walls drives particles through them (docs/verification/rayleigh_taylor.md).
+    declare_viscous_stress(s);
     declare_wall_model(s, "mirror", "wall");
     return s;
   }

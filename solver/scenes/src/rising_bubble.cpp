@@ -210,6 +210,7 @@ class RisingBubble final : public Scene {
                         .heavy_speed = [](const ParameterSet& p) {
                           return std::sqrt(800.0 * p.real("g") * p.real("bubble_radius"));
                         }});
+    declare_viscous_stress(s);
     declare_wall_model(s);
     return s;
   }

@@ -222,6 +222,19 @@ class GhostGenerator {
       if (mirror_[k] >> a & 1) v[a] = -v[a];
     return v;
   }
+  // The signs by which image k's velocity components follow its source's, as update() sets
+  // them: the diagonal of the map u_source -> u_image.
+  Vec<D> velocity_signs(std::size_t k, ImageVelocity velocity = ImageVelocity::AsWall) const {
+    Vec<D> s;
+    for (int a = 0; a < D; ++a) s[a] = 1.0;
+    for (int a = 0; a < D; ++a) {
+      if (!(mirror_[k] >> a & 1)) continue;
+      const int side = mirror_[k] >> (D + a) & 1;
+      if (velocity == ImageVelocity::AsWall && boundaries_.side[a][side] == SideKind::NoSlip) s = -s;
+      else s[a] = -s[a];
+    }
+    return s;
+  }
 
   void generate(Particles<D>& p, const std::vector<Eos>& eos) {
     select(p);

@@ -24,6 +24,9 @@ struct Phase {
 
 enum class DensityReinit { None, Shepard, Mls };
 enum class SurfaceTensionModel { Csf, Cohesion };  // see surface_tension.hpp
+// laplacian: the pair viscosities' div(mu grad u); full: plus the rest of
+// div(mu (grad u + grad u^T)) where mu varies (viscous_stress.hpp).
+enum class ViscousStressForm { Laplacian, Full };
 
 // Bounds of the stability monitor: crossing any ends the run as `unstable`.
 // Each is judged against the particle's own phase: its Mach number |u|/c0 with
@@ -59,6 +62,7 @@ struct PhysicsConfig {
   double cfl = 0.25;                        // acoustic Courant number
   double force_dt_factor = 0.25;            // dt <= f sqrt(h / |a|_max)       (Monaghan 1992)
   double viscous_dt_factor = 0.125;         // dt <= f h^2 / nu_max            (Morris et al. 1997)
+  ViscousStressForm viscous_stress = ViscousStressForm::Laplacian;
 
   double surface_tension = 0.0;              // sigma, force per unit length (2D); 0 = off
   SurfaceTensionModel surface_tension_model = SurfaceTensionModel::Csf;
@@ -76,6 +80,9 @@ struct PhysicsConfig {
     for (const auto& p : phases)
       if (p.kinematic_viscosity > 0.0) return true;
     return false;
+  }
+  bool full_viscous_stress() const {
+    return laminar_viscosity() && viscous_stress == ViscousStressForm::Full;
   }
   bool xsph() const { return xsph_epsilon != 0.0; }
   bool density_diffusion_on() const { return density_diffusion != 0.0; }

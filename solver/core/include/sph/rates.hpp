@@ -28,6 +28,15 @@ struct Rates {
   }
 };
 
+// Separation x_i - x_j of a list entry of i (periodic image shift applied).
+template <int D, bool Periodic>
+Vec<D> separation(const Particles<D>& p, const NeighbourList<D>& list, std::size_t i,
+                  std::uint32_t entry) {
+  Vec<D> d = p.position[i] - p.position[NeighbourList<D>::index(entry)];
+  if constexpr (Periodic) d -= list.shifts()[NeighbourList<D>::code(entry)];
+  return d;
+}
+
 template <int D>
 class GhostGenerator;
 

@@ -5,7 +5,7 @@
 // rebuilt, with the particles reordered by cell and the mirror particles
 // re-chosen, when a particle may have moved more than half the skin. A pass
 // of the right-hand side = pressure from the EOS, mirror particles refreshed,
-// pair loop over the list, surface tension. The integrator
+// pair loop over the list, the full viscous stress's passes, surface tension. The integrator
 // (integrators/integrator.hpp) advances the state and calls for the passes.
 // Positions on a periodic axis are wrapped into the domain at rebuilds only (the
 // list's image shifts hold until the next one), so between rebuilds a particle may
@@ -38,6 +38,7 @@
 #include "sph/stability_monitor.hpp"
 #include "sph/step_profile.hpp"
 #include "sph/surface_tension.hpp"
+#include "sph/viscous_stress.hpp"
 
 namespace sph {
 
@@ -129,6 +130,7 @@ class Solver {
   std::vector<double> number_density_;  // sigma of every particle (number-density formulations)
   std::vector<Vec<D>> shift_;           // the light phase's transport-velocity shift
   std::unique_ptr<SurfaceTension<D>> surface_tension_;  // null when sigma = 0
+  std::unique_ptr<ViscousStressTerm<D>> viscous_stress_;  // null unless viscous_stress = full
   StabilityMonitor<D> monitor_;
   std::vector<Eos> eos_;
   Rates<D> rates_;

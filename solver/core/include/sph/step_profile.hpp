@@ -14,7 +14,7 @@ enum class StepPart : std::size_t {
   Rebuild,         // reorder by cell, mirror and wall particles chosen, neighbour list built
   Sources,         // pressure from the EOS, number density, mirror and wall particles' state
   Gather,          // the pair loop's source records
-  PairLoop,        // the loop over the neighbours (and its pre-passes)
+  PairLoop,        // the loop over the neighbours (its pre-passes, the full viscous stress)
   SurfaceTension,  // both passes of the continuum surface force
   Monitor,         // stability scan and time-step limits, the skin test
   Other,           // wall reflections and crossings, the light phase's shift, re-initialisation

@@ -41,11 +41,6 @@ class Csf final : public SurfaceTension<D> {
     const double support2 = kernel_.support2();
     gradient_.resize(all);
     stress_.resize(all);
-    auto separation = [&](std::size_t i, std::uint32_t entry) {
-      Vec<D> d = p.position[i] - p.position[NeighbourList<D>::index(entry)];
-      if constexpr (Periodic) d -= list.shifts()[NeighbourList<D>::code(entry)];
-      return d;
-    };
 
     // Pass 1: n_i = sum_j (c_j - c_i) V_j grad W_ij; only pairs across the interface count.
     auto neighbours_of = list.reader();
@@ -56,7 +51,7 @@ class Csf final : public SurfaceTension<D> {
       for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         if ((p.phase[j] == 0) == colour_i) continue;
-        const Vec<D> d = separation(i, entry);
+        const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
         const double c_jump = colour_i ? -1.0 : 1.0;  // c_j - c_i
@@ -99,7 +94,7 @@ class Csf final : public SurfaceTension<D> {
       Vec<D> sum{};
       for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
-        const Vec<D> d = separation(i, entry);
+        const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
         const Tensor& Tj = stress_[j];

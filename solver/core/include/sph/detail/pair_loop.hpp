@@ -118,15 +118,6 @@ struct LoopState {
   std::vector<typename SourceFor<D, Types::number_density, true>::type> sources_with_gradient_;
 };
 
-// Separation x_i - x_j of a list entry (periodic image shift applied).
-template <int D, bool Periodic>
-Vec<D> separation(const Particles<D>& p, const NeighbourList<D>& list, std::size_t i,
-                  std::uint32_t entry) {
-  Vec<D> d = p.position[i] - p.position[NeighbourList<D>::index(entry)];
-  if constexpr (Periodic) d -= list.shifts()[NeighbourList<D>::code(entry)];
-  return d;
-}
-
 // sigma_i = sum_j W_ij over the whole list of i (self included).
 template <int D, class Kernel, class F, bool Periodic>
 void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,

@@ -1,0 +1,53 @@
+#pragma once
+// The rest of the Newtonian viscous stress, for `viscous_stress = full`.
+//
+// The pair viscosities (terms/viscosity.hpp, Morris et al. 1997; Hu & Adams 2006)
+// discretise div(mu grad u). The Newtonian force of an incompressible fluid is
+// div(mu (grad u + grad u^T)); the two differ by
+//   div(mu grad u^T) = (grad u)^T grad mu + mu grad(div u),
+// which is zero where mu is uniform and the flow solenoidal, but not at an
+// interface where mu jumps and the velocity normal to it varies along it (a
+// moving bubble; a layered shear flow does not see it). This term adds the
+// divergence of
+//   S = mu (grad u^T - (div u) I),   div S = (grad u)^T grad mu - (div u) grad mu,
+// the missing part without mu grad(div u): S is divergence-free wherever mu is
+// uniform, so in the bulk of a phase the term is zero in the continuum and the
+// weakly compressible noise in div u does not enter.
+//
+// Pass 1, the renormalised velocity gradient (all neighbours: u is continuous),
+//   G_i = M_i^-1 B_i,  M_i = sum_j V_j x_ji (x) grad W_ij,  B_i = sum_j V_j grad W_ij (x) u_ji,
+// G_ab = d_a u_b, exact for a linear field; where M_i is singular, G_i = B_i.
+// Pass 2, momentum-conserving (antisymmetric pairs), as eq. 11 treats p:
+//   a_i += (1/rho_i) sum_j V_j (S_i + S_j)^T grad W_ij,   V_j = m_j / rho_j
+// in every formulation (our choice: the volumes of eq. 10). Mirror particles take
+// their source's gradient transformed as their velocity is (boundaries.hpp: the
+// momentum pass's image velocity); dummy walls are not supported (their
+// particles have no gradient), which Solver::validate refuses.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "sph/boundaries.hpp"
+#include "sph/physics.hpp"
+#include "sph/rates.hpp"
+
+namespace sph {
+
+template <int D>
+class ViscousStressTerm {
+ public:
+  virtual ~ViscousStressTerm() = default;
+  // Adds div S / rho to out.acceleration of the fluid particles.
+  virtual void add(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts,
+                   Rates<D>& out) = 0;
+  // G of every particle (fluid, then mirror) of the last add().
+  virtual const std::vector<std::array<double, D * D>>& velocity_gradient() const = 0;
+  virtual std::size_t bytes() const = 0;
+};
+
+// nullptr unless `viscous_stress = full` and some phase is viscous: then it costs nothing.
+template <int D>
+std::unique_ptr<ViscousStressTerm<D>> make_viscous_stress_term(const PhysicsConfig<D>& config);
+
+}  // namespace sph

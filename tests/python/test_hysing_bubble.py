@@ -17,9 +17,12 @@ REFERENCE_Y_CENTROID_T3 = 1.0818  # MooNMD, verification/references/data/hysing2
 TOLERANCE = 0.015
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    case = Case("hysing_bubble", {"test_case": 1, "resolution": 8, "output.frame_interval": 0})
+# With viscous_stress = full (the Newtonian stress's part at the viscosity jump) the offset
+# is +0.47%, +0.60%, +0.25% at R/dx = 8, 12, 16 (viscosity.md): the same tolerance holds.
+@pytest.fixture(scope="module", params=["laplacian", "full"])
+def run(request, tmp_path_factory):
+    case = Case("hysing_bubble", {"test_case": 1, "resolution": 8, "output.frame_interval": 0,
+                                  "viscous_stress": request.param})
     return run_cases([case], tmp_path_factory.mktemp("hysing"), jobs=1, progress=False)[0]
 
 
@@ -35,3 +38,10 @@ def test_bad_test_case_is_rejected_naming_the_key(sph):
     proc = sph("run", "--scene", "hysing_bubble", "--set", "test_case=3", "--dry-run", check=False)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "test_case" in proc.stderr
+
+
+def test_full_viscous_stress_with_dummy_walls_is_rejected_naming_the_key(sph):
+    proc = sph("run", "--scene", "hysing_bubble", "--set", "viscous_stress=full", "--set", "wall_model=dummy",
+               "--dry-run", check=False)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "viscous_stress" in proc.stderr

@@ -16,7 +16,7 @@ namespace {
 // An n x n lattice of spacing 1 centred on the origin, phase 0 (mu_0 = 1) below y = 0 and
 // phase 1 (mu_1 = mu_ratio) above, velocity u(x); open sides, or periodic ones with jitter.
 Case<2> lattice(int n, double mu_ratio, const std::function<Vec2(Vec2)>& u, bool periodic = false,
-                double jitter = 0.0) {
+                double jitter = 0.0, SideKind bottom = SideKind::Open) {
   Case<2> c;
   c.physics.dx = 1.0;
   c.physics.h = 1.5;
@@ -29,6 +29,10 @@ Case<2> lattice(int n, double mu_ratio, const std::function<Vec2(Vec2)>& u, bool
   c.boundaries.domain = {Vec2{{-half - margin, -half - margin}}, Vec2{{half + margin, half + margin}}};
   c.boundaries.side[0] = {side, side};
   c.boundaries.side[1] = {side, side};
+  if (bottom != SideKind::Open) {  // a wall half a spacing below the first row
+    c.boundaries.side[1][0] = bottom;
+    c.boundaries.domain.lo[1] = -half;
+  }
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> shake(-jitter, jitter);
   for (int j = 0; j < n; ++j)
@@ -41,14 +45,24 @@ Case<2> lattice(int n, double mu_ratio, const std::function<Vec2(Vec2)>& u, bool
   return c;
 }
 
+// The force of the term alone on the fluid particles; mirror particles for the walls of c.
 std::vector<Vec2> stress_force(Case<2>& c) {
   Particles<2>& p = c.particles;
   const double radius = c.physics.support();
-  CellGrid<2> grid(c.boundaries.domain, radius, c.boundaries.periodic_axes());
+  GhostGenerator<2> ghosts(c.boundaries, radius, c.physics.gravity);
+  const std::vector<Eos> eos{c.physics.phases[0].eos, c.physics.phases[1].eos};
+  for (std::size_t i = 0; i < p.fluid_count; ++i) p.pressure[i] = eos[p.phase[i]].pressure(p.density[i]);
+  ghosts.generate(p, eos);
+  Box<2> region = c.boundaries.domain;
+  for (int a = 0; a < 2; ++a)
+    if (!c.boundaries.periodic(a)) {
+      region.lo[a] -= radius;
+      region.hi[a] += radius;
+    }
+  CellGrid<2> grid(region, radius, c.boundaries.periodic_axes());
   grid.build(p.position.data(), p.size());
   NeighbourList<2> list;
   list.build(grid, p.position.data(), p.fluid_count, radius);
-  GhostGenerator<2> ghosts(c.boundaries, radius, c.physics.gravity);
   auto term = make_viscous_stress_term(c.physics);
   REQUIRE(term);
   Rates<2> rates;
@@ -141,4 +155,38 @@ TEST_CASE("the full viscous stress conserves momentum", "[viscous_stress]") {
   }
   REQUIRE(scale > 0.0);
   CHECK(norm(total) < 1e-13 * scale);
+}
+
+// A mirror wall whose images continue the field: no-slip images carry -u, so a field odd in
+// the distance y - y0 to the wall continues through it; free-slip images (u_x, -u_y), so u_x
+// even and u_y odd. With mu uniform, S is then linear across the wall and the force is zero to
+// round-off next to the wall as in the bulk; a wrong sign in an image's gradient would not be.
+TEST_CASE("mirror walls: the images' velocity gradient continues the field", "[viscous_stress]") {
+  const int n = 24;
+  const double y0 = -0.5 * n;
+  struct Wall {
+    SideKind kind;
+    std::function<Vec2(Vec2)> u;
+  };
+  const Wall walls[] = {
+      {SideKind::NoSlip, [&](Vec2 x) { return Vec2{{0.4 * (x[1] - y0), 0.1 * x[0] * (x[1] - y0)}}; }},
+      {SideKind::FreeSlip,
+       [&](Vec2 x) { return Vec2{{0.05 * (x[1] - y0) * (x[1] - y0) + 0.3 * x[0], -0.3 * (x[1] - y0)}}; }},
+  };
+  for (const Wall& wall : walls) {
+    Case<2> c = lattice(n, 1.0, wall.u, false, 0.0, wall.kind);
+    const std::vector<Vec2> f = stress_force(c);
+    REQUIRE(c.particles.size() > c.particles.fluid_count);  // the images are there
+    const double scale = 1.0;  // |grad u| ~ 1 over the lattice
+    double worst = 0.0;
+    std::size_t near_wall = 0;
+    for (std::size_t i = 0; i < c.particles.fluid_count; ++i) {
+      const Vec2& x = c.particles.position[i];
+      if (std::abs(x[0]) > 0.5 * n - 2.0 * c.physics.support() || x[1] > 0.0) continue;
+      near_wall += x[1] - y0 < c.physics.support();
+      worst = std::max(worst, norm(f[i]));
+    }
+    CHECK(near_wall > 0);
+    CHECK(worst < 1e-12 * scale);
+  }
 }

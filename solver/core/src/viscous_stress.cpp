@@ -4,6 +4,7 @@
 
 #include "sph/viscous_stress.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -76,32 +77,33 @@ class StressTranspose final : public ViscousStressTerm<D> {
         for (int b = 0; b < D; ++b) image[a * D + b] = m[a] * s[b] * G[a * D + b];
     }
 
-    // S_ab = mu (G_ba - delta_ab div u).
+    // The kinematic part s_ab = G_ba - delta_ab div u (S = mu s).
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < all; ++j) {
       const Tensor& G = gradient_[j];
       double div = 0.0;
       for (int a = 0; a < D; ++a) div += G[a * D + a];
-      const double mu = viscosity_[p.phase[j]];
       for (int a = 0; a < D; ++a)
-        for (int b = 0; b < D; ++b)
-          stress_[j][a * D + b] = mu * (G[b * D + a] - (a == b ? div : 0.0));
+        for (int b = 0; b < D; ++b) stress_[j][a * D + b] = G[b * D + a] - (a == b ? div : 0.0);
     }
 
-    // Pass 2: a_i,b += (1/rho_i) sum_j V_j sum_a (S_i + S_j)_ab grad_a W_ij.
+    // Pass 2: a_i,b += (1/rho_i) sum_j V_j mu_ij sum_a (s_i + s_j)_ab grad_a W_ij.
 #pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
     for (std::size_t i = 0; i < fluid; ++i) {
-      const Tensor& Si = stress_[i];
+      const Tensor& si = stress_[i];
+      const double mu_i = viscosity_[p.phase[i]];
       Vec<D> sum{};
       for (const std::uint32_t entry : neighbours_of(i)) {
         const std::uint32_t j = NeighbourList<D>::index(entry);
         const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
         const double r2 = norm2(d);
         if (r2 >= support2) continue;
-        const Tensor& Sj = stress_[j];
-        const double FV = kernel_.gradient_factor(std::sqrt(r2)) * p.mass[j] / p.density[j];
+        const Tensor& sj = stress_[j];
+        const double mu_j = viscosity_[p.phase[j]];
+        const double mu_pair = 2.0 * mu_i * mu_j / std::max(mu_i + mu_j, 1e-300);
+        const double f = mu_pair * kernel_.gradient_factor(std::sqrt(r2)) * p.mass[j] / p.density[j];
         for (int a = 0; a < D; ++a)
-          for (int b = 0; b < D; ++b) sum[b] += FV * (Si[a * D + b] + Sj[a * D + b]) * d[a];
+          for (int b = 0; b < D; ++b) sum[b] += f * (si[a * D + b] + sj[a * D + b]) * d[a];
       }
       out.acceleration[i] += (1.0 / p.density[i]) * sum;
     }
@@ -125,7 +127,7 @@ class StressTranspose final : public ViscousStressTerm<D> {
   KernelEvaluator<Kernel, D> kernel_;
   std::array<double, max_phases> viscosity_{};
   std::vector<Tensor> gradient_;
-  std::vector<Tensor> stress_;
+  std::vector<Tensor> stress_;  // the kinematic part s = G^T - (div u) I
 };
 
 }  // namespace

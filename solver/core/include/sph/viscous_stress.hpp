@@ -17,9 +17,14 @@
 // Pass 1, the renormalised velocity gradient (all neighbours: u is continuous),
 //   G_i = M_i^-1 B_i,  M_i = sum_j V_j x_ji (x) grad W_ij,  B_i = sum_j V_j grad W_ij (x) u_ji,
 // G_ab = d_a u_b, exact for a linear field; where M_i is singular, G_i = B_i.
-// Pass 2, momentum-conserving (antisymmetric pairs), as eq. 11 treats p:
-//   a_i += (1/rho_i) sum_j V_j (S_i + S_j)^T grad W_ij,   V_j = m_j / rho_j
-// in every formulation (our choice: the volumes of eq. 10). Mirror particles take
+// Pass 2, momentum-conserving (antisymmetric pairs), in the sum form eq. 11 gives p,
+//   a_i += (1/rho_i) sum_j V_j mu_ij (s_i + s_j)^T grad W_ij,   s = G^T - (div u) I,
+// V_j = m_j / rho_j in every formulation (our choice: the volumes of eq. 10), and the pair
+// viscosity mu_ij = 2 mu_i mu_j / (mu_i + mu_j) the Morris term uses (terms/viscosity.hpp).
+// The harmonic mean matters: with (S_i + S_j) a light particle next to a heavy one would feel
+// mu_heavy / rho_light, 1000 times the larger kinematic viscosity in Hysing's case 2, beyond the
+// viscous time-step limit; mu_ij <= 2 min(mu_i, mu_j) keeps it within twice its own. Within a
+// phase mu_ij = mu; across a jump the force still sums to the continuum's (unit test). Mirror particles take
 // their source's gradient transformed as their velocity is (boundaries.hpp: the
 // momentum pass's image velocity); dummy walls are not supported (their
 // particles have no gradient), which Solver::validate refuses.

@@ -76,7 +76,7 @@ void declare_physics(
     const std::optional<SurfaceTensionDeclaration>& surface_tension = std::nullopt);
 
 // viscous_stress, for scenes with a laminar viscosity (PhysicsConfig::viscous_stress).
-void declare_viscous_stress(ParameterSchema& schema);
+ParamSpec& declare_viscous_stress(ParameterSchema& schema);
 
 // Every shared parameter, typed.
 struct CommonParameters {

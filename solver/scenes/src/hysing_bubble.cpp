@@ -183,8 +183,14 @@ class HysingBubble final : public Scene {
                      .heavy_speed = [](const ParameterSet& p) { return 10.0 * std::sqrt(p.real("g") * height); }},
                     SurfaceTensionDeclaration{"24.5 (case 1), 1.96 (case 2)",
                                               [](const ParameterSet& p) { return chosen(p).surface_tension; }});
-    declare_viscous_stress(s);
     declare_wall_model(s);
+    // The benchmark's fluids are Newtonian: the full stress is the model (viscosity.md measures
+    // what the laplacian form misses). Dummy walls do not support it.
+    declare_viscous_stress(s).derived(
+        "full; laplacian with wall_model = dummy (full needs mirror walls)",
+        [](const ParameterSet& p) -> ParamValue {
+          return std::string(p.string("wall_model") == "dummy" ? "laplacian" : "full");
+        });
     return s;
   }
 

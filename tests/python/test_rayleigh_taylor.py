@@ -22,10 +22,12 @@ FORMULATIONS = ("colagrossi_landrini", "monaghan")
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    cases = [Case("rayleigh_taylor", {"formulation": f, "resolution": RESOLUTION, "t_end": 1.5,
-                                      "output.frame_interval": 0}) for f in FORMULATIONS]
+    # And Colagrossi-Landrini with the full viscous stress (mu jumps 1.8-fold at the interface).
+    sets = [{"formulation": f} for f in FORMULATIONS] + [{"viscous_stress": "full"}]
+    cases = [Case("rayleigh_taylor", {**s, "resolution": RESOLUTION, "t_end": 1.5, "output.frame_interval": 0})
+             for s in sets]
     results = run_cases(cases, tmp_path_factory.mktemp("rt"), jobs=2, progress=False)
-    return dict(zip(FORMULATIONS, results))
+    return dict(zip(FORMULATIONS + ("full_viscous_stress",), results))
 
 
 @pytest.mark.parametrize("formulation", FORMULATIONS)
@@ -61,7 +63,8 @@ def test_potential_energy_released_and_no_energy_created(runs, formulation):
 
 
 def test_the_full_energy_budget_does_not_grow(runs):
-    # Viscosity and the artificial terms only take energy out of kinetic + potential + elastic.
+    # Viscosity and the artificial terms only take energy out of kinetic + potential + elastic,
+    # whichever form the viscous stress takes.
     # (With the no-slip images' velocity -u in the continuity equation too, this grew by 7% of
     # the released potential energy: test_energy_budget.py.)
     for r in runs.values():

@@ -29,7 +29,6 @@
 // momentum pass's image velocity); dummy walls are not supported (their
 // particles have no gradient), which Solver::validate refuses.
 
-#include <array>
 #include <memory>
 #include <vector>
 
@@ -46,8 +45,6 @@ class ViscousStressTerm {
   // Adds div S / rho to out.acceleration of the fluid particles.
   virtual void add(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts,
                    Rates<D>& out) = 0;
-  // G of every particle (fluid, then mirror) of the last add().
-  virtual const std::vector<std::array<double, D * D>>& velocity_gradient() const = 0;
   virtual std::size_t bytes() const = 0;
 };
 

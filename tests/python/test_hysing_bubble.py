@@ -18,7 +18,7 @@ TOLERANCE = 0.015
 
 
 # With viscous_stress = full (the Newtonian stress's part at the viscosity jump) the offset
-# is +0.40%, +0.81%, +0.67% at R/dx = 8, 12, 16 (viscosity.md): the same tolerance holds.
+# is +0.40%, +0.83%, +0.67% at R/dx = 8, 12, 16 (viscosity.md): the same tolerance holds.
 @pytest.fixture(scope="module", params=["laplacian", "full"])
 def run(request, tmp_path_factory):
     case = Case("hysing_bubble", {"test_case": 1, "resolution": 8, "output.frame_interval": 0,

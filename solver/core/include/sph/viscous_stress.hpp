@@ -22,7 +22,7 @@
 // V_j = m_j / rho_j in every formulation (our choice: the volumes of eq. 10), and the pair
 // viscosity mu_ij = 2 mu_i mu_j / (mu_i + mu_j) the Morris term uses (terms/viscosity.hpp).
 // The harmonic mean matters: with (S_i + S_j) a light particle next to a heavy one would feel
-// mu_heavy / rho_light, 1000 times the larger kinematic viscosity in Hysing's case 2, beyond the
+// mu_heavy / rho_light = 10, 100 times the larger kinematic viscosity in Hysing's case 2, beyond the
 // viscous time-step limit; mu_ij <= 2 min(mu_i, mu_j) keeps it within twice its own. Within a
 // phase mu_ij = mu; across a jump the force still sums to the continuum's (unit test). Mirror particles take
 // their source's gradient transformed as their velocity is (boundaries.hpp: the

@@ -31,6 +31,7 @@
 #include "sph/boundaries.hpp"
 #include "sph/constants.hpp"
 #include "sph/detail/formulation_types.hpp"
+#include "sph/detail/record_buffer.hpp"
 #include "sph/kernel.hpp"
 #include "sph/rates.hpp"
 #include "sph/terms/continuity.hpp"
@@ -110,12 +111,10 @@ struct LoopState {
   std::array<Eos, max_phases> eos_{};
   double heaviest_ = 0.0;
   std::size_t phase_count_ = 0;
-  std::vector<Vec<D>> density_gradient_;  // delta-SPH pre-pass, every particle
   double gather_seconds_ = 0.0;
-  // The gathered source records, without and with the delta-SPH fields (kept: no
-  // allocation per step).
-  std::vector<typename SourceFor<D, Types::number_density, false>::type> sources_;
-  std::vector<typename SourceFor<D, Types::number_density, true>::type> sources_with_gradient_;
+  // The gathered source records of the current part: without or with the delta-SPH fields
+  // (whose pre-pass writes the density gradient into them).
+  RecordBuffer sources_;
 };
 
 // sigma_i = sum_j W_ij over the whole list of i (self included).
@@ -145,15 +144,23 @@ void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourCo
 // hydrostatic part rho g/c^2, which continues through the wall as the images' pressure does
 // (boundaries.hpp): g_image = M (g - h) + h, h = rho_i g / c(rho_i)^2.
 // It reads the gathered source records (x, rho, V = m/rho, phase) and sums like the pair
-// loop, one SIMD lane per neighbour (the other phase masked to zero), into g.
+// loop, one SIMD lane per neighbour (the other phase masked to zero), into the records' own
+// density_gradient: fluid particle i writes only its own, which no other reads in the pass.
 template <int D, class Kernel, class F, bool Periodic, class Source>
 void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,
-                           const Source* src, const double (*shifts)[D]) {
+                           Source* src, const double (*shifts)[D]) {
   static_assert(D == 2, "the density-gradient pre-pass is written for 2D");
   const Particles<D>& p = context.particles;
   const NeighbourList<D>& list = context.neighbours;
-  std::vector<Vec<D>>& g = state.density_gradient_;
-  g.assign(p.size(), Vec<D>{});
+  const auto g = [src](std::size_t j) -> double (&)[D] { return src[j].density_gradient; };
+  const auto set = [&g](std::size_t j, const Vec<D>& v) {
+    for (int a = 0; a < D; ++a) g(j)[a] = v[a];
+  };
+  const auto get = [&g](std::size_t j) {
+    Vec<D> v;
+    for (int a = 0; a < D; ++a) v[a] = g(j)[a];
+    return v;
+  };
   const auto& kernel = state.kernel_;
   auto neighbours_of = list.reader();
 #pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
@@ -187,11 +194,11 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
     // with it the last bit of g.
     const double a00a11 = a00 * a11;
     const double det = std::fma(-a01, a01, a00a11);
-    if (std::abs(det) > 1e-6 * std::abs(a00a11)) {
-      g[i][0] = std::fma(a11, b0, -(a01 * b1)) / det;
-      g[i][1] = std::fma(a00, b1, -(a01 * b0)) / det;
-    }
+    const bool regular = std::abs(det) > 1e-6 * std::abs(a00a11);
+    g(i)[0] = regular ? std::fma(a11, b0, -(a01 * b1)) / det : 0.0;
+    g(i)[1] = regular ? std::fma(a00, b1, -(a01 * b0)) / det : 0.0;
   }
+  for (std::size_t j = p.fluid_count; j < p.size(); ++j) set(j, Vec<D>{});
   if (!context.ghosts) return;
   const GhostGenerator<D>& ghosts = *context.ghosts;
   const bool hydrostatic = norm2(state.gravity_) > 0.0;
@@ -202,14 +209,14 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
       const double c = state.eos_[p.phase[s]].sound_speed(p.density[s]);
       h = (p.density[s] / (c * c)) * state.gravity_;
     }
-    g[p.fluid_count + k] = ghosts.mirror_vector(k, g[s] - h) + h;
+    set(p.fluid_count + k, ghosts.mirror_vector(k, get(s) - h) + h);
   }
   // Dummy wall particles (after the images): their state is the hydrostatic extrapolation
   // of Adami's eq. 27 (fixed walls), so their gradient is its hydrostatic part rho g / c^2.
   if (!hydrostatic) return;
   for (std::size_t j = p.fluid_count + ghosts.images(); j < p.size(); ++j) {
     const double c = state.eos_[p.phase[j]].sound_speed(p.density[j]);
-    g[j] = (p.density[j] / (c * c)) * state.gravity_;
+    set(j, (p.density[j] / (c * c)) * state.gravity_);
   }
 }
 
@@ -229,13 +236,7 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   const Particles<D>& p = context.particles;
 
   // Gather the source records.
-  std::vector<Source>& source = [&]() -> std::vector<Source>& {
-    if constexpr (diffusion)
-      return state.sources_with_gradient_;
-    else
-      return state.sources_;
-  }();
-  source.resize(p.size());
+  const std::span<Source> source = state.sources_.template as<Source>(p.size());
   const auto gather_start = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static)
   for (std::size_t j = 0; j < p.size(); ++j) {
@@ -265,12 +266,8 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   double shifts[NeighbourList<D>::max_shifts][D];
   for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
     for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
-  if constexpr (diffusion) {
+  if constexpr (diffusion)
     density_gradient_pass<D, Kernel, F, Periodic>(state, context, source.data(), shifts);
-#pragma omp parallel for schedule(static)
-    for (std::size_t j = 0; j < p.size(); ++j)
-      for (int a = 0; a < D; ++a) source[j].density_gradient[a] = state.density_gradient_[j][a];
-  }
   const Source* src = source.data();
   const std::size_t fluid = p.fluid_count;
   const double support2 = state.kernel_.support2();
@@ -426,7 +423,7 @@ class PairLoop final : public PairForces<D> {
   explicit PairLoop(const PhysicsConfig<D>& config) : state_(config) {}
 
   std::size_t bytes() const override {
-    return bytes_of(state_.density_gradient_, state_.sources_, state_.sources_with_gradient_);
+    return state_.sources_.bytes();
   }
 
   void evaluate(const NeighbourContext<D>& context, Rates<D>& out, RatePart part) override {

@@ -123,10 +123,11 @@ class GhostGenerator {
   GhostGenerator(const Boundaries<D>& boundaries, double radius, const Vec<D>& gravity)
       : boundaries_(boundaries), radius_(radius), gravity_(gravity) {
     for (int a = 0; a < D; ++a)
-      for (int s = 0; s < 2; ++s) any_wall_ = any_wall_ || boundaries_.wall(a, s);
+      for (int s = 0; s < 2; ++s) {
+        any_wall_ = any_wall_ || boundaries_.wall(a, s);
+        no_slip_ = no_slip_ || boundaries_.side[a][s] == SideKind::NoSlip;
+      }
     hydrostatic_ = norm2(gravity_) > 0.0;
-    for (int a = 0; a < D; ++a)
-      for (int s = 0; s < 2; ++s) no_slip_ = no_slip_ || boundaries_.side[a][s] == SideKind::NoSlip;
   }
 
   // Some wall is no-slip: the momentum and continuity passes see different image velocities.
@@ -178,22 +179,21 @@ class GhostGenerator {
   // Writes the images' state from their sources (fluid pressure must be current).
   void update(Particles<D>& p, const std::vector<Eos>& eos,
               ImageVelocity velocity = ImageVelocity::AsWall) const {
-    const bool reverse_whole = velocity == ImageVelocity::AsWall;
     const std::size_t n = p.fluid_count;
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < source_.size(); ++k) {
       const std::uint32_t i = source_[k];
       const std::size_t g = n + k;
       Vec<D> x = p.position[i];
-      Vec<D> u = p.velocity[i];
       for (int a = 0; a < D; ++a) {
         if (!(mirror_[k] >> a & 1)) continue;
-        const int s = mirror_[k] >> (D + a) & 1;
-        const double wall = s == 0 ? boundaries_.domain.lo[a] : boundaries_.domain.hi[a];
+        const double wall = mirror_[k] >> (D + a) & 1 ? boundaries_.domain.hi[a]
+                                                       : boundaries_.domain.lo[a];
         x[a] = 2.0 * wall - x[a];
-        if (reverse_whole && boundaries_.side[a][s] == SideKind::NoSlip) u = -u;
-        else u[a] = -u[a];
       }
+      const Vec<D> sign = velocity_signs(k, velocity);
+      Vec<D> u;
+      for (int a = 0; a < D; ++a) u[a] = sign[a] * p.velocity[i][a];  // exact: sign is +-1
       p.position[g] = x;
       p.velocity[g] = u;
       p.mass[g] = p.mass[i];
@@ -222,8 +222,9 @@ class GhostGenerator {
       if (mirror_[k] >> a & 1) v[a] = -v[a];
     return v;
   }
-  // The signs by which image k's velocity components follow its source's, as update() sets
-  // them: the diagonal of the map u_source -> u_image.
+  // The signs by which image k's velocity components follow its source's (update() applies
+  // them; the full viscous stress maps the velocity gradient with them): the diagonal of the
+  // map u_source -> u_image.
   Vec<D> velocity_signs(std::size_t k, ImageVelocity velocity = ImageVelocity::AsWall) const {
     Vec<D> s;
     for (int a = 0; a < D; ++a) s[a] = 1.0;

@@ -7,7 +7,8 @@
 `hysing` (studies/specs/viscosity/hysing.toml) runs hysing_bubble (every
 formulation x resolutions x test cases) and writes hysing_case<N>.md/.csv/.json
 (the benchmark's figures, their relative errors against MooNMD, wall time per
-run) and, per test case, the centroid, rise velocity and circularity against
+run), hysing_case<N>_rise_velocity.md (the rise velocity against MooNMD's at
+t = 0.5 ... 2.5, and after the time shift that best fits the whole curve) and, per test case, the centroid, rise velocity and circularity against
 time next to the reference curves, and the bubble at t = 3 against MooNMD's
 interface. `reynolds` (reynolds.toml) runs rising_bubble with laminar viscosity
 at Re = sqrt(g (2R)^3)/nu_heavy and inviscid, every formulation:
@@ -65,6 +66,38 @@ def moonmd_series(test_case: int) -> dict:
     return {k: np.array([r[k] for r in rows]) for k in rows[0]}
 
 
+DELAY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5)
+DELAY_COLUMNS = ["formulation", "resolution", *[f"u({t})" for t in DELAY_TIMES], "delay",
+                 *[f"u({t}) delayed" for t in DELAY_TIMES]]
+
+
+def best_delay(t, u, ref_t, ref_u, window=(0.3, 2.8)) -> float:
+    """The shift tau (s, on a 5 ms grid in [-0.1, 0.6]) that minimises the rms of u(t) - u_ref(t - tau)
+    over the window: whether an error of the rise velocity is a late history or a wrong one."""
+    import numpy as np
+
+    times = np.linspace(*window, 500)
+    ours = np.interp(times, t, u)
+    taus = np.arange(-0.1, 0.6 + 1e-9, 0.005)
+    rms = [np.sqrt(np.mean((ours - np.interp(times - tau, ref_t, ref_u)) ** 2)) for tau in taus]
+    return float(taus[int(np.argmin(rms))])
+
+
+def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
+    """u(t)/u_MooNMD(t) - 1 at DELAY_TIMES, the best delay, and the same after it."""
+    import numpy as np
+
+    d = res.diagnostics()
+    tau = best_delay(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
+    row = {"formulation": ctx.value(res, "formulation"), "resolution": ctx.value(res, "resolution"),
+           "delay": round(tau, 3)}
+    for t in DELAY_TIMES:
+        u = float(np.interp(t, d["t"], d["rise_velocity"]))
+        row[f"u({t})"] = round(u / float(np.interp(t, ref["t"], ref["rise_velocity"])) - 1, 4)
+        row[f"u({t}) delayed"] = round(u / float(np.interp(t - tau, ref["t"], ref["rise_velocity"])) - 1, 4)
+    return row
+
+
 def hysing(ctx: sweep.Context) -> None:
     from .frames import nearest_frame
     from .plots import formulation_style, plt
@@ -79,6 +112,14 @@ def hysing(ctx: sweep.Context) -> None:
     sweep.show(rows, ["test_case", "formulation", "resolution", "status", "wall_seconds",
                       "rise_velocity_max", "circularity_min", "y_centroid_t3",
                       "y_centroid_t3_relative_error"])
+
+    for tc in test_cases:
+        ref = moonmd_series(tc)
+        delay_rows = [rise_velocity_row(ctx, r, ref) for r in results if ctx.value(r, "test_case") == tc
+                      and r.status == "completed"]
+        ctx.table(delay_rows, DELAY_COLUMNS, f"hysing_case{tc}_rise_velocity",
+                  f"test case {tc}: the rise velocity against MooNMD's at fixed times, and after "
+                  f"the delay that best fits the whole curve")
 
     sampled = read_reference_csv(reference_dir() / "hysing2009_sampled_curves_lethe.csv")
     probes = [("y_centroid", "centroid height y_c"), ("rise_velocity", "rise velocity u_c"),

@@ -18,11 +18,15 @@ TOLERANCE = 0.015
 
 
 # With viscous_stress = full (the Newtonian stress's part at the viscosity jump) the offset
-# is +0.40%, +0.83%, +0.67% at R/dx = 8, 12, 16 (viscosity.md): the same tolerance holds.
-@pytest.fixture(scope="module", params=["laplacian", "full"])
+# is +0.40%, +0.83%, +0.67% at R/dx = 8, 12, 16 (viscosity.md): the same tolerance holds. With
+# dummy-particle walls (the wall particles' velocity gradient extrapolated) +0.36% at R/dx = 8:
+# the walls are 0.5 and 1.5 from the bubble, so the wall model must not move it beyond the same.
+@pytest.fixture(scope="module", params=[("laplacian", "mirror"), ("full", "mirror"), ("full", "dummy")],
+                ids=lambda p: "-".join(p))
 def run(request, tmp_path_factory):
+    stress, walls = request.param
     case = Case("hysing_bubble", {"test_case": 1, "resolution": 8, "output.frame_interval": 0,
-                                  "viscous_stress": request.param})
+                                  "viscous_stress": stress, "wall_model": walls})
     return run_cases([case], tmp_path_factory.mktemp("hysing"), jobs=1, progress=False)[0]
 
 
@@ -38,10 +42,3 @@ def test_bad_test_case_is_rejected_naming_the_key(sph):
     proc = sph("run", "--scene", "hysing_bubble", "--set", "test_case=3", "--dry-run", check=False)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "test_case" in proc.stderr
-
-
-def test_full_viscous_stress_with_dummy_walls_is_rejected_naming_the_key(sph):
-    proc = sph("run", "--scene", "hysing_bubble", "--set", "viscous_stress=full", "--set", "wall_model=dummy",
-               "--dry-run", check=False)
-    assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and "viscous_stress" in proc.stderr

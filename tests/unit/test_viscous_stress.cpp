@@ -68,7 +68,8 @@ std::vector<Vec2> stress_force(Case<2>& c) {
   Rates<2> rates;
   rates.resize(p.fluid_count, false);
   for (auto& a : rates.acceleration) a = Vec2{};
-  term->add({p, list}, ghosts, rates);
+  const WallParticles<2> no_walls;
+  term->add({p, list}, ghosts, DummyWalls<2>(no_walls, c.physics), rates);
   return rates.acceleration;
 }
 
@@ -189,4 +190,59 @@ TEST_CASE("mirror walls: the images' velocity gradient continues the field", "[v
     CHECK(near_wall > 0);
     CHECK(worst < 1e-12 * scale);
   }
+}
+
+// Dummy wall particles below a lattice of one uniform viscosity, carrying a linear,
+// solenoidal field u = (a x + b y, c x - a y) exactly (their velocities set to it, so that
+// only the term's own extrapolation is tested): every fluid particle's renormalised G is the
+// field's, the walls' Shepard average of it is the same constant, and the sum form then
+// sees a complete lattice of equal s and gives zero force to round-off next to the wall as
+// in the bulk. A wall G of zero (no extrapolation) would not: sum_j V_j F (s_i)^T d over
+// the wall half of the support does not vanish where s_10 = c != 0 (checked by mutation).
+TEST_CASE("dummy walls: the wall particles' velocity gradient is the fluid's, extrapolated",
+          "[viscous_stress]") {
+  const int n = 24;
+  const double y0 = -0.5 * n, a = 0.3, b = 0.4, c_ = -0.2;
+  const auto field = [&](Vec2 x) { return Vec2{{a * x[0] + b * x[1], c_ * x[0] - a * x[1]}}; };
+  Case<2> c = lattice(n, 1.0, field);
+  Particles<2>& p = c.particles;
+  const double radius = c.physics.support();
+  WallParticles<2> walls;
+  for (int layer = 0; layer < 3; ++layer)
+    for (int i = 0; i < n; ++i)
+      walls.add(Vec2{{-0.5 * n + i + 0.5, y0 - 0.5 - layer}}, Vec2{{0.0, 1.0}}, Vec2{}, true, 1.0);
+  const std::vector<Eos> eos{c.physics.phases[0].eos, c.physics.phases[1].eos};
+  for (std::size_t i = 0; i < p.fluid_count; ++i) p.pressure[i] = eos[p.phase[i]].pressure(p.density[i]);
+  DummyWalls<2> dummy(walls, c.physics);
+  dummy.append(p);
+  Box<2> region = c.boundaries.domain;
+  for (int k = 0; k < 2; ++k) {
+    region.lo[k] -= radius + 4.0;
+    region.hi[k] += radius;
+  }
+  CellGrid<2> grid(region, radius, c.boundaries.periodic_axes());
+  grid.build(p.position.data(), p.size());
+  NeighbourList<2> list;
+  list.build(grid, p.position.data(), p.fluid_count, radius);
+  dummy.keep_own_phase(list, p);
+  dummy.find_neighbours(grid, p, radius);
+  dummy.update(p, eos, RatePart::Momentum);
+  for (std::size_t j = dummy.begin(); j < p.size(); ++j) p.velocity[j] = field(p.position[j]);
+  auto term = make_viscous_stress_term(c.physics);
+  REQUIRE(term);
+  Rates<2> rates;
+  rates.resize(p.fluid_count, false);
+  for (auto& f : rates.acceleration) f = Vec2{};
+  const GhostGenerator<2> no_ghosts(c.boundaries, radius, c.physics.gravity);
+  term->add({p, list}, no_ghosts, dummy, rates);
+  double worst = 0.0;
+  std::size_t near_wall = 0;
+  for (std::size_t i = 0; i < p.fluid_count; ++i) {
+    const Vec2& x = p.position[i];
+    if (std::abs(x[0]) > 0.5 * n - 2.0 * radius || x[1] > 0.0) continue;
+    near_wall += x[1] - y0 < radius;
+    worst = std::max(worst, norm(rates.acceleration[i]));
+  }
+  CHECK(near_wall > 0);
+  CHECK(worst < 1e-12);  // |grad u| ~ 0.5, mu = 1, rho = 1: forces of round-off only
 }

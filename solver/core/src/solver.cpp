@@ -53,10 +53,6 @@ void Solver<D>::validate(const Case<D>& c) {
     throw CaseError(
         "surface_tension_model", -1,
         fmt::format("csf has no form for formulation '{}' (use cohesion)", cfg.formulation));
-  if (cfg.full_viscous_stress() && !c.walls.empty())
-    throw CaseError("viscous_stress", -1,
-                    "full needs mirror walls (wall_model = mirror): dummy wall particles carry no "
-                    "velocity gradient");
   if (!(cfg.neighbour_skin >= 0.0)) throw CaseError("", -1, "the neighbour skin must be >= 0");
   // What only the pair loop's factory knows (a kernel not built into this binary, density
   // diffusion with a summed density); its messages start with the key. The loop object is
@@ -223,7 +219,7 @@ void Solver<D>::evaluate(RatePart part) {
   }
   if (viscous_stress_ && part != RatePart::Continuity) {
     const PartTimer timer(profile_[StepPart::PairLoop]);
-    viscous_stress_->add(context, ghosts_, rates_);
+    viscous_stress_->add(context, ghosts_, dummy_walls_, rates_);
   }
   if (surface_tension_ && part != RatePart::Continuity) {
     const PartTimer timer(profile_[StepPart::SurfaceTension]);

@@ -35,20 +35,21 @@ class StressTranspose final : public ViscousStressTerm<D> {
   }
 
   void add(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts,
-           Rates<D>& out) override {
-    if (context.neighbours.periodic()) return run<true>(context, ghosts, out);
-    return run<false>(context, ghosts, out);
+           const DummyWalls<D>& walls, Rates<D>& out) override {
+    if (context.neighbours.periodic()) return run<true>(context, ghosts, walls, out);
+    return run<false>(context, ghosts, walls, out);
   }
   std::size_t bytes() const override { return bytes_of(record_); }
 
  private:
   template <bool Periodic>
-  void run(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts, Rates<D>& out) {
+  void run(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts,
+           const DummyWalls<D>& walls, Rates<D>& out) {
     const Particles<D>& p = context.particles;
     const NeighbourList<D>& list = context.neighbours;
     const std::size_t fluid = p.fluid_count, all = p.size();
-    if (all > fluid + ghosts.images())
-      throw std::logic_error("viscous_stress = full: dummy wall particles have no velocity gradient");
+    if (all != fluid + ghosts.images() + (walls.active() ? walls.copies() : 0))
+      throw std::logic_error("viscous_stress = full: particles that are neither fluid, mirror nor wall");
     record_.resize(all);
     Record* rec = record_.data();
 #pragma omp parallel for schedule(static)
@@ -106,6 +107,7 @@ class StressTranspose final : public ViscousStressTerm<D> {
       for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 2; ++b) image[a * 2 + b] = m[a] * sign[b] * G[a * 2 + b];
     }
+    if (walls.active()) extrapolate_to_walls(p, walls, rec);
     // In place: s_ab = G_ba - delta_ab div u.
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < all; ++j) {
@@ -144,6 +146,31 @@ class StressTranspose final : public ViscousStressTerm<D> {
       const double inv_rho = 1.0 / p.density[i];
       out.acceleration[i][0] += inv_rho * f0;
       out.acceleration[i][1] += inv_rho * f1;
+    }
+  }
+
+  // Each dummy wall particle's G: the Shepard average over its fluid and mirror neighbours
+  // (their G is set), shared by its phase copies; zero with no neighbour in the support.
+  void extrapolate_to_walls(const Particles<D>& p, const DummyWalls<D>& walls, Record* rec) const {
+    const std::size_t n = walls.walls(), begin = walls.begin();
+    const double support2 = kernel_.support2();
+#pragma omp parallel for schedule(static)
+    for (std::size_t w = 0; w < n; ++w) {
+      const Vec<D>& x = walls.position(w);
+      const std::span<const std::uint32_t> sources = walls.neighbour_sources(w);
+      const std::span<const Vec<D>> shifts = walls.neighbour_shifts(w);
+      double sum_w = 0.0, G[4] = {0.0, 0.0, 0.0, 0.0};
+      for (std::size_t e = 0; e < sources.size(); ++e) {
+        const std::uint32_t j = sources[e];
+        const double r2 = norm2(x - (p.position[j] + shifts[e]));
+        if (r2 >= support2) continue;
+        const double W = kernel_.value(std::sqrt(r2));
+        sum_w += W;
+        for (int c = 0; c < 4; ++c) G[c] += W * rec[j].t[c];
+      }
+      const double inv = sum_w > 0.0 ? 1.0 / sum_w : 0.0;
+      for (std::size_t k = 0; k < walls.phases(); ++k)
+        for (int c = 0; c < 4; ++c) rec[begin + k * n + w].t[c] = inv * G[c];
     }
   }
 

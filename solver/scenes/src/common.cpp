@@ -243,7 +243,7 @@ ParamSpec& declare_viscous_stress(ParameterSchema& s) {
   return s.choice("viscous_stress", "laplacian", {"laplacian", "full"},
            "laplacian: the pair viscosity's div(mu grad u) (Morris et al. 1997); full: plus "
            "div(mu (grad u^T - (div u) I)), the Newtonian stress's part that acts where mu "
-           "jumps (two passes; mirror walls only; docs/theory.md)");
+           "jumps (two passes; docs/theory.md)");
 }
 
 CommonParameters CommonParameters::read(const ParameterSet& p) {

@@ -185,12 +185,8 @@ class HysingBubble final : public Scene {
                                               [](const ParameterSet& p) { return chosen(p).surface_tension; }});
     declare_wall_model(s);
     // The benchmark's fluids are Newtonian: the full stress is the model (viscosity.md measures
-    // what the laplacian form misses). Dummy walls do not support it.
-    declare_viscous_stress(s).derived(
-        "full; laplacian with wall_model = dummy (full needs mirror walls)",
-        [](const ParameterSet& p) -> ParamValue {
-          return std::string(p.string("wall_model") == "dummy" ? "laplacian" : "full");
-        });
+    // what the laplacian form misses).
+    declare_viscous_stress(s).default_value = std::string("full");
     return s;
   }
 

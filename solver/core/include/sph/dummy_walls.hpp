@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "sph/memory_use.hpp"
@@ -133,6 +134,18 @@ class DummyWalls {
       for (std::size_t w = 0; w < n; ++w) sigma[begin_ + k * n + w] = 1.0 / walls_.volume[w];
   }
   bool no_slip() const { return no_slip_; }
+  // Wall particle w and its fluid and mirror neighbours (source indices, with the periodic
+  // shift of each: x_j + shift), for a term that extrapolates its own field to the walls as
+  // update() extrapolates the velocity. Copy k of wall w is particle begin() + k * walls() + w.
+  std::size_t walls() const { return walls_.size(); }
+  std::size_t phases() const { return phases_; }
+  const Vec<D>& position(std::size_t w) const { return walls_.position[w]; }
+  std::span<const std::uint32_t> neighbour_sources(std::size_t w) const {
+    return {source_.data() + offset_[w], offset_[w + 1] - offset_[w]};
+  }
+  std::span<const Vec<D>> neighbour_shifts(std::size_t w) const {
+    return {shift_.data() + offset_[w], offset_[w + 1] - offset_[w]};
+  }
   // The momentum and continuity passes see different wall velocities.
   bool splits_passes() const {
     return active() && (no_slip_ || walls_.divergence_velocity == WallDivergenceVelocity::Wall);

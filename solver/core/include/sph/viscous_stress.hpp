@@ -26,13 +26,17 @@
 // viscous time-step limit; mu_ij <= 2 min(mu_i, mu_j) keeps it within twice its own. Within a
 // phase mu_ij = mu; across a jump the force still sums to the continuum's (unit test). Mirror particles take
 // their source's gradient transformed as their velocity is (boundaries.hpp: the
-// momentum pass's image velocity); dummy walls are not supported (their
-// particles have no gradient), which Solver::validate refuses.
+// momentum pass's image velocity). Dummy wall particles (dummy_walls.hpp) take the
+// Shepard average of their fluid and mirror neighbours' G, as their velocity is the
+// fluid's extrapolated: the gradient continued through the wall to zeroth order (our
+// choice; for the odd no-slip continuation of a shear flow it is the exact one), with the
+// copy's own phase viscosity.
 
 #include <memory>
 #include <vector>
 
 #include "sph/boundaries.hpp"
+#include "sph/dummy_walls.hpp"
 #include "sph/physics.hpp"
 #include "sph/rates.hpp"
 
@@ -44,7 +48,7 @@ class ViscousStressTerm {
   virtual ~ViscousStressTerm() = default;
   // Adds div S / rho to out.acceleration of the fluid particles.
   virtual void add(const NeighbourContext<D>& context, const GhostGenerator<D>& ghosts,
-                   Rates<D>& out) = 0;
+                   const DummyWalls<D>& walls, Rates<D>& out) = 0;
   virtual std::size_t bytes() const = 0;
 };
 

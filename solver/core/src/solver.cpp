@@ -194,7 +194,9 @@ void Solver<D>::prepare_sources(RatePart part) {
       for (std::size_t i = 0; i < p.fluid_count; ++i) p.density[i] = p.mass[i] * number_density_[i];
     }
   }
-#pragma omp parallel for schedule(static)
+  // Chunks dealt in turn, not halves: the phases lie in index ranges (the grid's order), and
+  // gamma = 7's pressure is a product where any other gamma's is a pow, ~10 times dearer.
+#pragma omp parallel for schedule(static, 256)
   for (std::size_t i = 0; i < p.fluid_count; ++i)
     p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
   ghosts_.update(p, eos_,
@@ -282,7 +284,7 @@ void Solver<D>::rebuild() {
   apply_permutation(perm, n, rates_.xsph_velocity, built_position_);
 
   ghosts_.select(p);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256)  // as in prepare_sources()
   for (std::size_t i = 0; i < p.fluid_count; ++i)
     p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
   ghosts_.update(p, eos_);

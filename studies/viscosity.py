@@ -36,7 +36,8 @@ def reference_dir() -> Path:
 
 FIGURES = ["rise_velocity_max", "t_rise_velocity_max", "circularity_min", "t_circularity_min", "y_centroid_t3"]
 
-HYSING_COLUMNS = ["test_case", "formulation", "resolution", "status", "particles", "steps", "wall_seconds",
+HYSING_COLUMNS = ["test_case", "formulation", "resolution", "h_over_dx", "sound_speed_heavy", "viscous_stress",
+                  "status", "particles", "steps", "wall_seconds",
                   *[c for f in FIGURES for c in (f, f"{f}_relative_error")], "bubble_area_change"]
 REYNOLDS_COLUMNS = ["formulation", "reynolds", "status", "t_star_reached", "reason", "wall_seconds", "steps",
                     "centroid_rise", "interface_on_axis_max", "roughness_mean", "interface_gap_mean",
@@ -67,7 +68,10 @@ def moonmd_series(test_case: int) -> dict:
 
 
 DELAY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5)
-DELAY_COLUMNS = ["formulation", "resolution", *[f"u({t})" for t in DELAY_TIMES], "delay",
+DELAY_WINDOWS = ((0.2, 0.8), (1.3, 2.5))  # the early acceleration, the deceleration after the peak
+DELAY_COLUMNS = ["formulation", "resolution", "sound_speed_heavy", "h_over_dx", "viscous_stress",
+                 *[f"u({t})" for t in DELAY_TIMES],
+                 *[f"mean u in [{a}, {b}]" for a, b in DELAY_WINDOWS], "delay",
                  *[f"u({t}) delayed" for t in DELAY_TIMES]]
 
 
@@ -84,13 +88,24 @@ def best_delay(t, u, ref_t, ref_u, window=(0.3, 2.8)) -> float:
 
 
 def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
-    """u(t)/u_MooNMD(t) - 1 at DELAY_TIMES, the best delay, and the same after it."""
+    """u(t)/u_MooNMD(t) - 1 at DELAY_TIMES, its means over DELAY_WINDOWS, the best delay, and the
+    pointwise errors after it."""
     import numpy as np
 
     d = res.diagnostics()
+    end = float(d["t"][-1])
+    row = {k: ctx.value(res, k) for k in ("formulation", "resolution", "sound_speed_heavy", "h_over_dx",
+                                          "viscous_stress")}
+    if end < 2.8:  # a shortened run: no window it does not cover
+        return row
     tau = best_delay(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
-    row = {"formulation": ctx.value(res, "formulation"), "resolution": ctx.value(res, "resolution"),
-           "delay": round(tau, 3)}
+    row["delay"] = round(tau, 3)
+    for a, b in DELAY_WINDOWS:
+        # The mean relative error over a window: the box's acoustic modulation (+-3% of u in case 1)
+        # averages out of it, where it decides a pointwise value.
+        times = np.linspace(a, b, 400)
+        ours = np.interp(times, d["t"], d["rise_velocity"])
+        row[f"mean u in [{a}, {b}]"] = round(float(np.mean(ours / np.interp(times, ref["t"], ref["rise_velocity"]) - 1)), 4)
     for t in DELAY_TIMES:
         u = float(np.interp(t, d["t"], d["rise_velocity"]))
         row[f"u({t})"] = round(u / float(np.interp(t, ref["t"], ref["rise_velocity"])) - 1, 4)

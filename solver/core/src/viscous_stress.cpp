@@ -100,6 +100,7 @@ class StressTranspose final : public ViscousStressTerm<D> {
     }
     // An image's field is u'(x') = s u(x) with x' the mirror of x: G'_ab = m_a s_b G_ab
     // (m_a = -1 on a mirrored axis, s the image's velocity signs).
+#pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < ghosts.images(); ++k) {
       const Vec<D> m = ghosts.mirror_vector(k, Vec<D>{{1.0, 1.0}}), sign = ghosts.velocity_signs(k);
       const double* G = rec[ghosts.source(k)].t;

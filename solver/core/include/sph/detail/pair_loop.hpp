@@ -198,10 +198,13 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
     g(i)[0] = regular ? std::fma(a11, b0, -(a01 * b1)) / det : 0.0;
     g(i)[1] = regular ? std::fma(a00, b1, -(a01 * b0)) / det : 0.0;
   }
+  // The images and the wall particles, each from its own source: in parallel, results the same.
+#pragma omp parallel for schedule(static)
   for (std::size_t j = p.fluid_count; j < p.size(); ++j) set(j, Vec<D>{});
   if (!context.ghosts) return;
   const GhostGenerator<D>& ghosts = *context.ghosts;
   const bool hydrostatic = norm2(state.gravity_) > 0.0;
+#pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < ghosts.images(); ++k) {
     const std::uint32_t s = ghosts.source(k);
     Vec<D> h{};
@@ -214,6 +217,7 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
   // Dummy wall particles (after the images): their state is the hydrostatic extrapolation
   // of Adami's eq. 27 (fixed walls), so their gradient is its hydrostatic part rho g / c^2.
   if (!hydrostatic) return;
+#pragma omp parallel for schedule(static)
   for (std::size_t j = p.fluid_count + ghosts.images(); j < p.size(); ++j) {
     const double c = state.eos_[p.phase[j]].sound_speed(p.density[j]);
     set(j, (p.density[j] / (c * c)) * state.gravity_);

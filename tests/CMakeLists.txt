@@ -19,6 +19,7 @@ add_executable(unit_tests
   unit/test_interface_acceleration.cpp
   unit/test_formulation_terms.cpp
   unit/test_checkpoint.cpp
+  unit/test_record_buffer.cpp
 )
 
 

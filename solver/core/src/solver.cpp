@@ -194,14 +194,20 @@ void Solver<D>::prepare_sources(RatePart part) {
       for (std::size_t i = 0; i < p.fluid_count; ++i) p.density[i] = p.mass[i] * number_density_[i];
     }
   }
+  update_fluid_pressure();
+  ghosts_.update(p, eos_,
+                 part == RatePart::Continuity ? ImageVelocity::Reflected : ImageVelocity::AsWall);
+  dummy_walls_.update(p, eos_, part);
+}
+
+template <int D>
+void Solver<D>::update_fluid_pressure() {
+  Particles<D>& p = case_.particles;
   // Chunks dealt in turn, not halves: the phases lie in index ranges (the grid's order), and
   // gamma = 7's pressure is a product where any other gamma's is a pow, ~10 times dearer.
 #pragma omp parallel for schedule(static, 256)
   for (std::size_t i = 0; i < p.fluid_count; ++i)
     p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
-  ghosts_.update(p, eos_,
-                 part == RatePart::Continuity ? ImageVelocity::Reflected : ImageVelocity::AsWall);
-  dummy_walls_.update(p, eos_, part);
 }
 
 template <int D>
@@ -284,9 +290,7 @@ void Solver<D>::rebuild() {
   apply_permutation(perm, n, rates_.xsph_velocity, built_position_);
 
   ghosts_.select(p);
-#pragma omp parallel for schedule(static, 256)  // as in prepare_sources()
-  for (std::size_t i = 0; i < p.fluid_count; ++i)
-    p.pressure[i] = eos_[p.phase[i]].pressure(p.density[i]);
+  update_fluid_pressure();
   ghosts_.update(p, eos_);
   dummy_walls_.append(p);
   peak_particles_ = std::max(peak_particles_, p.size());

@@ -112,6 +112,7 @@ class Solver {
   NeighbourContext<D> context() const;  // what the pair loop and the passes read
   void prepare_sources(RatePart part = RatePart::All);  // pressure, mirror and wall particles
   void wrap_periodic();
+  void update_fluid_pressure();  // p_i = EOS of its phase (rho_i)
   void rebuild();          // reorder by cell, choose mirror particles, build the neighbour list
   double max_displacement() const;
   bool reflect_through_walls();

@@ -199,28 +199,31 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
     g(i)[1] = regular ? std::fma(a00, b1, -(a01 * b0)) / det : 0.0;
   }
   // The images and the wall particles, each from its own source: in parallel, results the same.
-#pragma omp parallel for schedule(static)
-  for (std::size_t j = p.fluid_count; j < p.size(); ++j) set(j, Vec<D>{});
-  if (!context.ghosts) return;
-  const GhostGenerator<D>& ghosts = *context.ghosts;
   const bool hydrostatic = norm2(state.gravity_) > 0.0;
+  const std::size_t images = context.ghosts ? context.ghosts->images() : 0;
+  if (images > 0) {
+    const GhostGenerator<D>& ghosts = *context.ghosts;
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < ghosts.images(); ++k) {
-    const std::uint32_t s = ghosts.source(k);
-    Vec<D> h{};
-    if (hydrostatic) {
-      const double c = state.eos_[p.phase[s]].sound_speed(p.density[s]);
-      h = (p.density[s] / (c * c)) * state.gravity_;
+    for (std::size_t k = 0; k < images; ++k) {
+      const std::uint32_t s = ghosts.source(k);
+      Vec<D> h{};
+      if (hydrostatic) {
+        const double c = state.eos_[p.phase[s]].sound_speed(p.density[s]);
+        h = (p.density[s] / (c * c)) * state.gravity_;
+      }
+      set(p.fluid_count + k, ghosts.mirror_vector(k, get(s) - h) + h);
     }
-    set(p.fluid_count + k, ghosts.mirror_vector(k, get(s) - h) + h);
   }
   // Dummy wall particles (after the images): their state is the hydrostatic extrapolation
   // of Adami's eq. 27 (fixed walls), so their gradient is its hydrostatic part rho g / c^2.
-  if (!hydrostatic) return;
 #pragma omp parallel for schedule(static)
-  for (std::size_t j = p.fluid_count + ghosts.images(); j < p.size(); ++j) {
-    const double c = state.eos_[p.phase[j]].sound_speed(p.density[j]);
-    set(j, (p.density[j] / (c * c)) * state.gravity_);
+  for (std::size_t j = p.fluid_count + images; j < p.size(); ++j) {
+    Vec<D> h{};
+    if (hydrostatic) {
+      const double c = state.eos_[p.phase[j]].sound_speed(p.density[j]);
+      h = (p.density[j] / (c * c)) * state.gravity_;
+    }
+    set(j, h);
   }
 }
 

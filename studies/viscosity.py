@@ -128,6 +128,9 @@ def hysing(ctx: sweep.Context) -> None:
                       "rise_velocity_max", "circularity_min", "y_centroid_t3",
                       "y_centroid_t3_relative_error"])
 
+    sampled = read_reference_csv(reference_dir() / "hysing2009_sampled_curves_lethe.csv")
+    probes = [("y_centroid", "centroid height y_c"), ("rise_velocity", "rise velocity u_c"),
+              ("circularity", "circularity")]
     for tc in test_cases:
         ref = moonmd_series(tc)
         delay_rows = [rise_velocity_row(ctx, r, ref) for r in results if ctx.value(r, "test_case") == tc
@@ -136,11 +139,6 @@ def hysing(ctx: sweep.Context) -> None:
                   f"test case {tc}: the rise velocity against MooNMD's at fixed times, and after "
                   f"the delay that best fits the whole curve")
 
-    sampled = read_reference_csv(reference_dir() / "hysing2009_sampled_curves_lethe.csv")
-    probes = [("y_centroid", "centroid height y_c"), ("rise_velocity", "rise velocity u_c"),
-              ("circularity", "circularity")]
-    for tc in test_cases:
-        ref = moonmd_series(tc)
         fig, axes = plt.subplots(len(formulations), 3, figsize=(14, 4 * len(formulations)),
                                  sharex=True, squeeze=False)
         for row_axes, f in zip(axes, formulations):

@@ -9,8 +9,9 @@ formulation x resolutions x test cases) and writes hysing_case<N>.md/.csv/.json
 (the benchmark's figures, their relative errors against MooNMD, wall time per
 run), hysing_case<N>_rise_velocity.md (the rise velocity against MooNMD's at
 t = 0.5 ... 2.5, and after the time shift that best fits the whole curve) and, per test case, the centroid, rise velocity and circularity against
-time next to the reference curves, and the bubble at t = 3 against MooNMD's
-interface. `reynolds` (reynolds.toml) runs rising_bubble with laminar viscosity
+time next to the reference curves, the bubble at t = 3 against MooNMD's
+interface and, when the runs wrote frames in between (output.frame_interval),
+hysing_case<N>_shapes.png: every run's bubble at its frame times. `reynolds` (reynolds.toml) runs rising_bubble with laminar viscosity
 at Re = sqrt(g (2R)^3)/nu_heavy and inviscid, every formulation:
 reynolds_ratio<ratio>.md (.csv, .json), the probes side by side and snapshots.
 """
@@ -184,6 +185,46 @@ def hysing(ctx: sweep.Context) -> None:
         fig.tight_layout()
         ctx.figure(fig, f"hysing_case{tc}_shape_t3.png", f"test case {tc}: the bubble at t = 3",
                    dpi=90)
+        shape_history(ctx, tc)
+
+
+# At most this many frame times a run in the shape history: columns stay legible.
+SHAPE_HISTORY_COLUMNS = 6
+
+
+def shape_history(ctx: sweep.Context, tc) -> None:
+    """The bubble of every run of test case tc at its frame times after t = 0 (one row a run),
+    when the runs wrote more than the final frame: how its shape, not only its figures, goes."""
+    from .frames import frame_index, read_frame
+    from .plots import formulation_style, plt
+
+    runs = [r for r in ctx.results if ctx.value(r, "test_case") == tc and r.status == "completed"]
+    indexed = [(r, [f for f in frame_index(r.directory) if f[0] > 0.0]) for r in runs]
+    indexed = [(r, frames) for r, frames in indexed if len(frames) >= 2]
+    if not indexed:
+        return
+    columns = min(SHAPE_HISTORY_COLUMNS, max(len(frames) for _, frames in indexed))
+    fig, axes = plt.subplots(len(indexed), columns, figsize=(2.4 * columns, 3.2 * len(indexed)),
+                             squeeze=False)
+    for row_axes, (res, frames) in zip(axes, indexed):
+        # Evenly spread over the run when it wrote more frames than there are columns.
+        picks = [frames[round(k * (len(frames) - 1) / max(columns - 1, 1))] for k in range(columns)]
+        label = (f"{formulation_style(ctx.value(res, 'formulation')).label}, R/dx = "
+                 f"{ctx.value(res, 'resolution')}, h/dx = {ctx.value(res, 'h_over_dx')}")
+        for ax, (t, path) in zip(row_axes, picks):
+            frame = read_frame(path)
+            light = frame["phase"] > 0.5
+            ax.plot(frame["x"][light], frame["y"][light], ".", ms=1.5, color="tab:blue")
+            ax.set_aspect("equal")
+            ax.set_xlim(0, 1)
+            ax.set_ylim(0.2, 1.6)
+            ax.set_title(f"t = {t:.2f}", fontsize=8)
+            ax.tick_params(labelsize=6)
+        row_axes[0].set_ylabel(label, fontsize=7)
+    fig.suptitle(f"test case {tc}: the bubble of every run", fontsize=10)
+    fig.tight_layout()
+    ctx.figure(fig, f"hysing_case{tc}_shapes.png", f"test case {tc}: the bubble of every run, in time",
+               dpi=80)
 
 
 def reynolds_row(res: Result) -> dict:

@@ -40,6 +40,11 @@ STUDIES = {
                             "reynolds_ratio0.1_resolution5_t_end0.4_t0.400.png"]),
     "viscosity hysing": ("viscosity", "hysing", ["--axis", "resolution=4", "--set", "t_end=0.3"],
                          ["hysing_case1.csv"], ["hysing_case1_probes.png", "hysing_case1_shape_t3.png"]),
+    # Frames between t = 0 and the end: the shape history too.
+    "viscosity hysing case 2 top": ("viscosity", "hysing_case2_top",
+                                    ["--axis", "resolution=4", "--axis", "h_over_dx=1.5", "--set", "t_end=0.1",
+                                     "--set", "output.frame_interval=0.05"],
+                                    ["hysing_case2.csv"], ["hysing_case2_shapes.png"]),
 }
 
 

@@ -38,7 +38,7 @@ def reference_dir() -> Path:
 FIGURES = ["rise_velocity_max", "t_rise_velocity_max", "circularity_min", "t_circularity_min", "y_centroid_t3"]
 
 HYSING_COLUMNS = ["test_case", "formulation", "resolution", "h_over_dx", "sound_speed_heavy", "viscous_stress",
-                  "status", "particles", "steps", "wall_seconds",
+                  "density_reinit_interval", "status", "particles", "steps", "wall_seconds",
                   *[c for f in FIGURES for c in (f, f"{f}_relative_error")], "bubble_area_change"]
 REYNOLDS_COLUMNS = ["formulation", "reynolds", "status", "t_star_reached", "reason", "wall_seconds", "steps",
                     "centroid_rise", "interface_on_axis_max", "roughness_mean", "interface_gap_mean",
@@ -71,6 +71,7 @@ def moonmd_series(test_case: int) -> dict:
 DELAY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5)
 DELAY_WINDOWS = ((0.2, 0.8), (1.3, 2.5))  # the early acceleration, the deceleration after the peak
 DELAY_COLUMNS = ["formulation", "resolution", "sound_speed_heavy", "h_over_dx", "viscous_stress",
+                 "density_reinit_interval",
                  *[f"u({t})" for t in DELAY_TIMES],
                  *[f"mean u in [{a}, {b}]" for a, b in DELAY_WINDOWS], "delay",
                  *[f"u({t}) delayed" for t in DELAY_TIMES]]
@@ -96,7 +97,7 @@ def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
     d = res.diagnostics()
     end = float(d["t"][-1])
     row = {k: ctx.value(res, k) for k in ("formulation", "resolution", "sound_speed_heavy", "h_over_dx",
-                                          "viscous_stress")}
+                                          "viscous_stress", "density_reinit_interval")}
     if end < 2.8:  # a shortened run: no window it does not cover
         return row
     tau = best_delay(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])

@@ -42,3 +42,19 @@ def test_bad_test_case_is_rejected_naming_the_key(sph):
     proc = sph("run", "--scene", "hysing_bubble", "--set", "test_case=3", "--dry-run", check=False)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "test_case" in proc.stderr
+
+
+def test_re_initialising_every_step_lowers_the_peak_rise_velocity(tmp_path):
+    # viscosity.md, "Case 1: the peak and the density re-initialisation": at h = 2 dx the
+    # peak's excess over MooNMD's 0.2417 is +4.30% with MLS every 20 steps and +2.41% every
+    # step at R/dx = 8, and so at 12 and 16 (+4.34 / +2.06%, +3.93 / +1.92%). The finding is
+    # the direction, seen at three resolutions and two CFL numbers; the test asserts it,
+    # not the size.
+    cases = [Case("hysing_bubble", {"test_case": 1, "resolution": 8, "h_over_dx": 2.0,
+                                    "density_reinit_interval": n, "output.frame_interval": 0})
+             for n in (1, 20)]
+    every_step, every_20 = run_cases(cases, tmp_path, jobs=2, progress=False)
+    for r in (every_step, every_20):
+        assert r.summary["status"] == "completed", r.summary["reason"]
+    reference = every_step.metrics["reference_rise_velocity_max"]
+    assert every_step.metrics["rise_velocity_max"] - reference < every_20.metrics["rise_velocity_max"] - reference

@@ -72,7 +72,8 @@ DELAY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5)
 DELAY_WINDOWS = ((0.2, 0.8), (1.3, 2.5))  # the early acceleration, the deceleration after the peak
 DELAY_COLUMNS = ["formulation", "resolution", "sound_speed_heavy", "h_over_dx", "viscous_stress",
                  "density_reinit_interval",
-                 *[f"u({t})" for t in DELAY_TIMES],
+                 *[f"u({t})" for t in DELAY_TIMES], *[f"y_c({t})" for t in DELAY_TIMES],
+                 *[f"circularity({t})" for t in DELAY_TIMES],
                  *[f"mean u in [{a}, {b}]" for a, b in DELAY_WINDOWS], "delay",
                  *[f"u({t}) delayed" for t in DELAY_TIMES]]
 
@@ -90,15 +91,24 @@ def best_delay(t, u, ref_t, ref_u, window=(0.3, 2.8)) -> float:
 
 
 def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
-    """u(t)/u_MooNMD(t) - 1 at DELAY_TIMES, its means over DELAY_WINDOWS, the best delay, and the
-    pointwise errors after it."""
+    """u(t)/u_MooNMD(t) - 1, y_c(t)/y_c,MooNMD(t) - 1 and the circularity at the DELAY_TIMES the run
+    reached; for a run to t >= 2.8 also the means over DELAY_WINDOWS, the best delay and the
+    errors after it."""
     import numpy as np
 
     d = res.diagnostics()
     end = float(d["t"][-1])
     row = {k: ctx.value(res, k) for k in ("formulation", "resolution", "sound_speed_heavy", "h_over_dx",
                                           "viscous_stress", "density_reinit_interval")}
-    if end < 2.8:  # a shortened run: no window it does not cover
+
+    def error(key, t, shift=0.0):
+        return round(float(np.interp(t, d["t"], d[key])) / float(np.interp(t - shift, ref["t"], ref[key])) - 1, 4)
+
+    for t in (t for t in DELAY_TIMES if t <= end):
+        row[f"u({t})"] = error("rise_velocity", t)
+        row[f"y_c({t})"] = error("y_centroid", t)
+        row[f"circularity({t})"] = round(float(np.interp(t, d["t"], d["circularity"])), 4)
+    if end < 2.8:  # a shortened run: no window or delay it does not cover
         return row
     tau = best_delay(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
     row["delay"] = round(tau, 3)
@@ -109,9 +119,7 @@ def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
         ours = np.interp(times, d["t"], d["rise_velocity"])
         row[f"mean u in [{a}, {b}]"] = round(float(np.mean(ours / np.interp(times, ref["t"], ref["rise_velocity"]) - 1)), 4)
     for t in DELAY_TIMES:
-        u = float(np.interp(t, d["t"], d["rise_velocity"]))
-        row[f"u({t})"] = round(u / float(np.interp(t, ref["t"], ref["rise_velocity"])) - 1, 4)
-        row[f"u({t}) delayed"] = round(u / float(np.interp(t - tau, ref["t"], ref["rise_velocity"])) - 1, 4)
+        row[f"u({t}) delayed"] = error("rise_velocity", t, tau)
     return row
 
 

@@ -1,33 +1,22 @@
 """Refactors change no result: every stored reference run (tests/reference/) is
 reproduced bitwise, from its stored scene.toml.
 
-The references were computed on one instruction set (reductions vectorised
-with its vector width, fused multiply-adds where it has them); on a machine
-with another one the last bits may legitimately differ, so the comparison is
+Each set of references was computed on one instruction set (reductions
+vectorised with its vector width, fused multiply-adds where it has them); a
+machine compares with the set of its own instruction set (tests/reference/isa.py).
+Where there is none the last bits may legitimately differ, so the comparison is
 skipped there, with the reason, rather than loosened.
 """
 
-import json
 from pathlib import Path
 
 import pytest
 
 from tests.reference.cases import CASES
+from tests.reference.isa import machine_isa, reference_sets, set_dir
 from tests.reference.refresh import final_frame_digest
 
 REFERENCE = Path(__file__).resolve().parents[1] / "reference"
-
-
-def isa() -> list[str]:
-    wanted = {"avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl", "sse4_2"}
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("flags"):
-            return sorted(wanted & set(line.split(":", 1)[1].split()))
-    return []
-
-
-def recorded_isa() -> list[str]:
-    return json.loads((REFERENCE / "isa.json").read_text())["isa"]
 
 
 # neighbour_list = compact stores the same entries in the same order in fewer bytes, so
@@ -35,10 +24,14 @@ def recorded_isa() -> list[str]:
 @pytest.mark.parametrize("storage", ["indices", "compact"])
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_reference_output_is_reproduced_bitwise(sph, tmp_path, name, storage):
-    if isa() != recorded_isa():
-        pytest.skip(f"references recorded on {recorded_isa()}, this machine has {isa()}")
-    stored = REFERENCE / name
-    sph("run", stored / "scene.toml", "--set", f"neighbour_list={storage}", "--out", tmp_path,
+    directory = set_dir(machine_isa())
+    if directory is None:
+        pytest.skip(f"references recorded on {[s['isa'] for s in reference_sets()]}, "
+                    f"this machine has {machine_isa()}")
+    stored = REFERENCE / name / directory
+    if not (stored / "diagnostics.csv").exists():
+        pytest.skip(f"{name} has no reference for {machine_isa()} (refreshed on another instruction set)")
+    sph("run", REFERENCE / name / "scene.toml", "--set", f"neighbour_list={storage}", "--out", tmp_path,
         "--quiet", "--threads", "2")
     assert (tmp_path / "diagnostics.csv").read_text() == (stored / "diagnostics.csv").read_text()
     assert final_frame_digest(tmp_path) == (stored / "final_frame.sha256").read_text().strip()
@@ -46,3 +39,11 @@ def test_reference_output_is_reproduced_bitwise(sph, tmp_path, name, storage):
 
 def test_every_case_is_stored():
     assert sorted(p.name for p in REFERENCE.iterdir() if p.is_dir() and not p.name.startswith("__")) == sorted(CASES)
+
+
+def test_every_set_is_complete_or_names_what_it_lacks():
+    # A set's directory holds both files of a case or neither (refresh drops both together).
+    for s in reference_sets():
+        for name in CASES:
+            d = REFERENCE / name / s["dir"]
+            assert (d / "diagnostics.csv").exists() == (d / "final_frame.sha256").exists(), (name, s)

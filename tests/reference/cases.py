@@ -2,7 +2,9 @@
 
 A refactor must reproduce every one of them bitwise (tests/python/test_reference.py);
 they are refreshed (`/usr/bin/python3 -m tests.reference.refresh`) only for an
-intended physics change, named in the commit that refreshes them.
+intended physics change, named in the commit that refreshes them. The outputs are
+stored per instruction set (isa.py: the last bits depend on it); a set for a new
+one is recorded from the unchanged code with `refresh --add-isa`.
 
 Together they reach every scene, formulation, kernel, integrator, wall kind and
 optional term (artificial and laminar viscosity, XSPH, re-initialisation,

@@ -488,7 +488,7 @@ std::vector<MemoryUse> Solver<D>::memory_use() const {
       {"cell grid", grid_.bytes()},
       {"mirror particles' selection", ghosts_.bytes()},
       {"dummy walls' neighbours", dummy_walls_.bytes()},
-      {"pair loop (source records, pre-passes)", forces_->bytes()},
+      {"pair loop (gathered fields, pre-passes)", forces_->bytes()},
       {"rates", bytes_of(rates_.acceleration, rates_.xsph_velocity) + bytes_of(rates_.density_rate)},
       {"integrator", integrator_->bytes()},
       {"positions at the last rebuild (its reorder buffer meanwhile)", bytes_of(built_position_)},

@@ -70,6 +70,53 @@ struct SourceFor<D, true, true> {
   using type = terms::Source<D, terms::MassField, terms::DensityGradientField<D>>;
 };
 
+// What a pass gathers per particle (fluid and mirror) besides the position and velocity
+// the particles already hold: the formulation's weight and pressure term, the density, the
+// phase as a double (so the vectorised loop can compare it), and with the density diffusion
+// V = m/rho and the delta-SPH gradient (which its pre-pass writes here). 32 bytes (64 with
+// the delta-SPH fields) where a whole record, with a copy of x and u, was 64 (88): the
+// particle state is not copied. Padded to a power of two: a record that straddles cache lines
+// cost the dam break (56 unpadded bytes) a further ~5% (docs/performance.md).
+template <int D, bool Gradient>
+struct alignas(32) Gathered {
+  double w, P, rho, phase;
+};
+template <int D>
+struct alignas(64) Gathered<D, true> {
+  double w, P, rho, phase;
+  double volume;
+  double density_gradient[D];
+};
+
+// The source record of neighbour j, assembled where the loop reads it: x, u (and m) from
+// the particles, the rest from the pass's gathered fields. Every value is the one a
+// gathered copy of the whole record held, so the sums are bitwise those of a copy.
+template <int D, class Source, class G>
+struct SourceReader {
+  const Vec<D>* x;
+  const Vec<D>* u;
+  const double* m;
+  const G* gathered;
+
+  Source operator()(std::size_t j) const {
+    Source s;
+    for (int a = 0; a < D; ++a) {
+      s.x[a] = x[j][a];
+      s.u[a] = u[j][a];
+    }
+    s.rho = gathered[j].rho;
+    s.w = gathered[j].w;
+    s.P = gathered[j].P;
+    s.phase = gathered[j].phase;
+    if constexpr (std::is_base_of_v<terms::MassField, Source>) s.m = m[j];
+    if constexpr (std::is_base_of_v<terms::DensityGradientField<D>, Source>) {
+      s.volume = gathered[j].volume;
+      for (int a = 0; a < D; ++a) s.density_gradient[a] = gathered[j].density_gradient[a];
+    }
+    return s;
+  }
+};
+
 // Everything the loops of one formulation and kernel read: the terms (built from the
 // configuration), the per-phase tables and the scratch of the passes.
 template <int D, class Kernel, class Formulation>
@@ -112,8 +159,8 @@ struct LoopState {
   double heaviest_ = 0.0;
   std::size_t phase_count_ = 0;
   double gather_seconds_ = 0.0;
-  // The gathered source records of the current part: without or with the delta-SPH fields
-  // (whose pre-pass writes the density gradient into them).
+  // The gathered fields of the current part: without or with the delta-SPH fields (whose
+  // pre-pass writes the density gradient into them).
   RecordBuffer sources_;
 };
 
@@ -143,16 +190,19 @@ void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourCo
 // Molteni-Colagrossi term. Mirror particles: the source's gradient mirrored, except its
 // hydrostatic part rho g/c^2, which continues through the wall as the images' pressure does
 // (boundaries.hpp): g_image = M (g - h) + h, h = rho_i g / c(rho_i)^2.
-// It reads the gathered source records (x, rho, V = m/rho, phase) and sums like the pair
-// loop, one SIMD lane per neighbour (the other phase masked to zero), into the records' own
+// It reads the sources as the pair loop does (x, rho, V = m/rho, phase) and sums like it, one
+// SIMD lane per neighbour (the other phase masked to zero), into the gathered fields' own
 // density_gradient: fluid particle i writes only its own, which no other reads in the pass.
-template <int D, class Kernel, class F, bool Periodic, class Source>
+template <int D, class Kernel, class F, bool Periodic, class Source, class G>
 void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,
-                           Source* src, const double (*shifts)[D]) {
+                           const SourceReader<D, Source, G>& source, G* gathered,
+                           const double (*shifts)[D]) {
   static_assert(D == 2, "the density-gradient pre-pass is written for 2D");
   const Particles<D>& p = context.particles;
   const NeighbourList<D>& list = context.neighbours;
-  const auto g = [src](std::size_t j) -> double (&)[D] { return src[j].density_gradient; };
+  const auto g = [gathered](std::size_t j) -> double (&)[D] {
+    return gathered[j].density_gradient;
+  };
   const auto set = [&g](std::size_t j, const Vec<D>& v) {
     for (int a = 0; a < D; ++a) g(j)[a] = v[a];
   };
@@ -165,8 +215,8 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
   auto neighbours_of = list.reader();
 #pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
-    const double phase_i = src[i].phase, rho_i = src[i].rho;
-    const double x0 = src[i].x[0], x1 = src[i].x[1];
+    const double phase_i = gathered[i].phase, rho_i = p.density[i];
+    const double x0 = p.position[i][0], x1 = p.position[i][1];
     double a00 = 0.0, a01 = 0.0, a11 = 0.0, b0 = 0.0, b1 = 0.0;
     const std::span<const std::uint32_t> neighbours = neighbours_of(i);
     const std::uint32_t* entries = neighbours.data();
@@ -174,7 +224,7 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
 #pragma omp simd reduction(+ : a00, a01, a11, b0, b1)
     for (std::uint32_t e = 0; e < last; ++e) {
       const std::uint32_t entry = entries[e];
-      const Source& s = src[entry & NeighbourList<D>::index_mask];
+      const Source s = source(entry & NeighbourList<D>::index_mask);
       double d0 = x0 - s.x[0], d1 = x1 - s.x[1];
       if constexpr (Periodic) {
         d0 -= shifts[entry >> NeighbourList<D>::index_bits][0];
@@ -239,23 +289,19 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   constexpr bool diffusion = Opt::density_diffusion && Continuity;
   constexpr bool viscous = Momentum && (Opt::artificial_viscosity || Opt::laminar_viscosity);
   using Source = typename SourceFor<D, Types::number_density, diffusion>::type;
+  using G = Gathered<D, diffusion>;
   using Target = terms::Target<D>;
   const Particles<D>& p = context.particles;
 
-  // Gather the source records.
-  const std::span<Source> source = state.sources_.template as<Source>(p.size());
+  // Gather what the particles do not hold.
+  const std::span<G> gathered = state.sources_.template as<G>(p.size());
   const auto gather_start = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static)
   for (std::size_t j = 0; j < p.size(); ++j) {
-    Source& s = source[j];
-    for (int a = 0; a < D; ++a) {
-      s.x[a] = p.position[j][a];
-      s.u[a] = p.velocity[j][a];
-    }
+    G& s = gathered[j];
     if constexpr (Types::number_density) {
       s.w = Weighting::volume(context.number_density[j]);
       s.P = Weighting::pressure_term_of_volume(p.pressure[j], s.w);
-      s.m = p.mass[j];
     } else {
       s.w = Weighting::weight(p.mass[j], p.density[j]);
       s.P = Weighting::pressure_term(p.pressure[j], p.density[j]);
@@ -264,6 +310,8 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     s.phase = p.phase[j];
     if constexpr (diffusion) s.volume = p.mass[j] / p.density[j];
   }
+  const SourceReader<D, Source, G> source{p.position.data(), p.velocity.data(), p.mass.data(),
+                                          gathered.data()};
   state.gather_seconds_ +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - gather_start).count();
   out.resize(p.fluid_count, keep_xsph);
@@ -274,8 +322,8 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
     for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
   if constexpr (diffusion)
-    density_gradient_pass<D, Kernel, F, Periodic>(state, context, source.data(), shifts);
-  const Source* src = source.data();
+    density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(), shifts);
+  const G* own = gathered.data();
   const std::size_t fluid = p.fluid_count;
   const double support2 = state.kernel_.support2();
   const auto& kernel = state.kernel_;
@@ -295,9 +343,9 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
       ti.x[a] = p.position[i][a];
       ti.u[a] = p.velocity[i][a];
     }
-    ti.rho = src[i].rho;
-    ti.P = src[i].P;
-    ti.w = src[i].w;
+    ti.rho = p.density[i];
+    ti.P = own[i].P;
+    ti.w = own[i].w;
     ti.m = p.mass[i];
     ti.phase = p.phase[i];
     ti.c = state.sound_speed_[ti.phase];
@@ -307,7 +355,7 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     ti.phase_viscosity = state.dynamic_viscosity_.data();
     double gi[3] = {0.0, 0.0, 0.0};  // <grad rho>_i (density diffusion)
     if constexpr (diffusion)
-      for (int a = 0; a < D; ++a) gi[a] = src[i].density_gradient[a];
+      for (int a = 0; a < D; ++a) gi[a] = own[i].density_gradient[a];
     // Named scalar accumulators, one per channel component (the third is unused
     // in 2D), so that the loop vectorises: one lane per neighbour.
     double density_sum = 0.0, diffusion_sum = 0.0;
@@ -322,7 +370,7 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
 #pragma omp simd reduction(+ : density_sum, diffusion_sum, pairs_i, ps0, ps1, ps2, dv0, dv1, dv2, xs0, xs1, xs2)
     for (std::uint32_t e = first; e < last; ++e) {
       const std::uint32_t entry = entries[e];
-      const Source& s = src[entry & NeighbourList<D>::index_mask];
+      const Source s = source(entry & NeighbourList<D>::index_mask);
       double d[3] = {0.0, 0.0, 0.0}, uij[3] = {0.0, 0.0, 0.0};  // x_ij, u_ij
       double r2 = 0.0, ud = 0.0;
       for (int a = 0; a < D; ++a) {

@@ -34,7 +34,8 @@ enum class Channel { Density, Pressure, Viscous, Xsph };
 // the acceleration and the density rate at different states.
 enum class Part { Momentum, Continuity };
 
-// One neighbour as the loop gathers it (2D: 64 bytes, one cache line).
+// One neighbour as the loop reads it: assembled in registers from the particles' x and u
+// and the pass's gathered fields (detail/pair_loop.hpp: SourceReader), never stored whole.
 // `w` and `P` are the formulation's weight and pressure term of the particle.
 // The phase's constants (its reference sound speed and viscosity) are not in the
 // record: a term reads them from the target's per-phase tables (source_sound_speed,

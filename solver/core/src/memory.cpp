@@ -60,14 +60,12 @@ MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, st
   // A frame in memory: its arrays, then the appended blob and the document that holds it.
   fluid += 80.0 + 8.0 * t + 17.0 + 2.0 * (121.0 + 8.0 * t);
   fluid += 80.0;  // probes: a colour-field snapshot and its grid, contour grids at dx/2
-  // Per particle of fluid or mirror: the cell grid, the pair loop's gathered source record
-  // (64 bytes; the delta-SPH fields add 24 while the density diffusion is on, the mass 8
-  // with number-density volumes; its block keeps an eighth to spare), the CSF, the full
-  // viscous stress's record.
+  // Per particle of fluid or mirror: the cell grid, the pair loop's gathered fields (32
+  // bytes, 64 with the delta-SPH fields while the density diffusion is on; the block keeps
+  // an eighth to spare), the CSF, the full viscous stress's record.
   const FormulationEntry* f = find_formulation(c.formulation);
   const bool number_density = f && f->traits.number_density;
-  const double record =
-      (64.0 + (c.density_diffusion_on() ? 24.0 : 0.0) + (number_density ? 8.0 : 0.0)) * 9.0 / 8.0;
+  const double record = (c.density_diffusion_on() ? 64.0 : 32.0) * 9.0 / 8.0;
   const bool csf = c.surface_tension_on() && !c.cohesion();
   double any = 8.0 + record + (csf ? 48.0 : 0.0) + (c.full_viscous_stress() ? 80.0 : 0.0);
   // What some formulations add: sigma of every particle, the light phase's position shift.

@@ -41,7 +41,7 @@ def test_every_case_is_stored():
     assert sorted(p.name for p in REFERENCE.iterdir() if p.is_dir() and not p.name.startswith("__")) == sorted(CASES)
 
 
-def test_every_set_is_complete_or_names_what_it_lacks():
+def test_every_set_holds_both_files_of_a_case_or_neither():
     # A set's directory holds both files of a case or neither (refresh drops both together).
     for s in reference_sets():
         for name in CASES:

@@ -91,6 +91,10 @@ TEST_CASE("cell grid order is a stable sort by cell", "[cell_grid]") {
   grid.build(x.data(), x.size());
   const auto& o = grid.order();
   CHECK(std::vector<std::uint32_t>(o.begin(), o.end()) == std::vector<std::uint32_t>{1, 3, 0, 2});
+  // The compact neighbour list decodes fixed chunks that may run past the last range.
+  for (std::size_t k = 0; k < CellGrid<2>::order_padding; ++k) CHECK(o.data()[o.size() + k] == 0u);
+  const std::vector<std::uint32_t> cells(grid.cell_of().begin(), grid.cell_of().end());
+  CHECK(cells == std::vector<std::uint32_t>{15, 0, 15, 0});
 }
 
 TEST_CASE("a periodic axis shorter than three cells is rejected", "[cell_grid]") {

@@ -48,11 +48,11 @@ MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, st
   fluid += c.density_reinit != DensityReinit::None ? 8.0 : 0.0;
   fluid += 4.0;                       // mirror offsets
   if (c.neighbour_storage == NeighbourStorage::compact) {
-    // Offset, cell and the grid's order (4 bytes each), a count per row range, then one
-    // position per entry: a byte while a row of three cells, ~3 (r/dx)^2 particles with a
-    // third more for compression, stays below 256.
+    // An offset (4 bytes; the cells and the order are the grid's, read in place), a count
+    // per row range, then one position per entry: a byte while a row of three cells, ~3
+    // (r/dx)^2 particles with a third more for compression, stays below 256.
     const double row = 3.0 * std::pow(list_radius(c) / c.dx, 2) * 4.0 / 3.0;
-    fluid += 12.0 + 3.0 + (row < 256.0 ? 1.0 : 2.0) * e.neighbours;
+    fluid += 4.0 + 3.0 + (row < 256.0 ? 1.0 : 2.0) * e.neighbours;
   } else {
     fluid += 4.0 + 4.0 * e.neighbours;  // neighbour list
   }

@@ -3,12 +3,15 @@
 // counting sort, so the particles of a cell are a contiguous range of `order()`
 // in increasing index. Periodic axes wrap; the image of a particle found across
 // a periodic boundary is x_j + shift. Building allocates only when the particle
-// count exceeds the capacity of an earlier build.
+// count exceeds the capacity of an earlier build. The order is followed by
+// `order_padding` zeros, so a reader may decode a fixed chunk past a range's end
+// (the compact neighbour list, which reads the grid's order in place).
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -27,6 +30,7 @@ template <int D>
 class CellGrid {
  public:
   static constexpr int max_ranges = D == 2 ? 9 : 27;
+  static constexpr std::size_t order_padding = 256;
 
   CellGrid() = default;
 
@@ -86,8 +90,10 @@ class CellGrid {
   }
 
   void build(const Vec<D>* x, std::size_t n) {
+    size_ = n;
     cell_of_.resize(n);
-    order_.resize(n);
+    order_.resize(n + order_padding);
+    std::fill(order_.begin() + n, order_.end(), 0u);
     std::fill(cell_start_.begin(), cell_start_.end(), 0u);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
@@ -98,7 +104,10 @@ class CellGrid {
     for (std::size_t i = 0; i < n; ++i) order_[cursor_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  const std::vector<std::uint32_t>& order() const { return order_; }
+  // The particles by cell; then order_padding zeros (readable through data()).
+  std::span<const std::uint32_t> order() const { return {order_.data(), size_}; }
+  // The cell of each particle at the build.
+  std::span<const std::uint32_t> cell_of() const { return {cell_of_.data(), size_}; }
   std::size_t bytes() const {
     return (cell_start_.capacity() + cursor_.capacity() + cell_of_.capacity() + order_.capacity()) *
            sizeof(std::uint32_t);
@@ -175,6 +184,7 @@ class CellGrid {
   std::array<double, D> cell_size_{}, inv_cell_size_{};
   std::array<std::size_t, D> stride_{};
   std::size_t cell_count_total_ = 0;
+  std::size_t size_ = 0;
   std::vector<std::uint32_t> cell_start_, cursor_, cell_of_, order_;
 };
 

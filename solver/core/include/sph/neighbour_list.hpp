@@ -65,14 +65,13 @@ class NeighbourList {
     make_shift_table(grid.region());
     periodic_ = grid.any_periodic();
     const std::uint32_t* order = grid.order().data();
+    order_ = nullptr;
+    cell_of_target_ = nullptr;
     if (compact()) {
-      order_.assign(grid.order().begin(), grid.order().end());
-      order_.resize(order_.size() + 256, 0);  // a chunk's positions past its count stay inside
+      static_assert(CellGrid<D>::order_padding >= 256, "a one-byte chunk reads up to 255 past a range");
+      order_ = order;
+      cell_of_target_ = grid.cell_of().data();
       make_range_table(grid);
-      cell_of_target_.resize(targets);
-      for (std::size_t cell = 0; cell < grid.cell_count(); ++cell)
-        for (std::uint32_t k = grid.cell_begin(cell); k < grid.cell_end(cell); ++k)
-          if (order[k] < targets) cell_of_target_[order[k]] = static_cast<std::uint32_t>(cell);
     }
 
     // Count, scan, fill: two sweeps, so the list is written in place and in order.
@@ -129,8 +128,6 @@ class NeighbourList {
     entry_count_ = 0;
     if (!compact()) {
       entry_count_ = entries_.size();
-      order_ = {};
-      cell_of_target_ = {};
       cell_first_range_ = {};
       ranges_ = {};
       stream_ = {};
@@ -197,8 +194,8 @@ class NeighbourList {
   bool compact() const { return storage_ == NeighbourStorage::compact; }
   int entry_bytes() const { return compact() ? width_ : 4; }
   std::size_t bytes() const {
-    return bytes_of(offset_, entries_, cell_of_target_, order_) + bytes_of(cell_first_range_) +
-           bytes_of(stream_) + bytes_of(ranges_) + bytes_of(shifts_);
+    return bytes_of(offset_, entries_, cell_first_range_) +
+           bytes_of(stream_, ranges_) + bytes_of(shifts_);
   }
   const Vec<D>* shifts() const { return shifts_.data(); }
   bool periodic() const { return periodic_; }
@@ -232,7 +229,7 @@ class NeighbourList {
       if (grid.cell_begin(cell) == grid.cell_end(cell)) continue;
       const int n = grid.neighbour_ranges(cell, ranges);
       for (int r = 0; r < n; ++r) {
-        const std::uint32_t* order = order_.data();
+        const std::uint32_t* order = order_;
         bool consecutive = true;
         for (std::uint32_t q = ranges[r].begin + 1; q < ranges[r].end && consecutive; ++q)
           consecutive = order[q] == order[q - 1] + 1;
@@ -298,7 +295,7 @@ class NeighbourList {
         const std::uint8_t* in = s + n + k;
         std::uint32_t* o = out + k;
         const std::uint32_t first = range[r].first;
-        const std::uint32_t* base = order_.data() + range[r].begin;
+        const std::uint32_t* base = order_ + range[r].begin;
         for (std::uint32_t e0 = 0; e0 < count; e0 += chunk) {
           if (first != scattered) {
 #pragma omp simd
@@ -322,7 +319,7 @@ class NeighbourList {
 #pragma omp simd
         for (std::uint32_t e = 0; e < count; ++e) o[e] = first + load_as<T>(in, e);
       } else {
-        const std::uint32_t* base = order_.data() + range[r].begin;
+        const std::uint32_t* base = order_ + range[r].begin;
 #pragma omp simd
         for (std::uint32_t e = 0; e < count; ++e) o[e] = base[load_as<T>(in, e)] | code;
       }
@@ -364,8 +361,10 @@ class NeighbourList {
   int width_ = 1;
   std::uint32_t max_count_ = 0;
   std::size_t entry_count_ = 0;
-  std::vector<std::uint32_t> order_;            // the grid's order at the build
-  std::vector<std::uint32_t> cell_of_target_;   // the cell whose ranges a target swept
+  // Compact: the grid's order and cells, read in place. The grid is built only right
+  // before the list, so both hold the build's until the next one.
+  const std::uint32_t* order_ = nullptr;
+  const std::uint32_t* cell_of_target_ = nullptr;  // the cell whose ranges a target swept
   std::vector<std::uint32_t> cell_first_range_; // per cell, into ranges_ (one more at the end)
   std::vector<Range> ranges_;
   std::vector<std::uint32_t> offset_;           // per target: into entries_, or bytes into stream_

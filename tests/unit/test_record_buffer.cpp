@@ -1,9 +1,12 @@
-// The pair loop's one block for source records of either type (detail/record_buffer.hpp).
+// The pair loop's one block for source records of either type (detail/record_buffer.hpp),
+// and the growth of the other arrays that are overwritten at each rebuild (memory_use.hpp).
 
 #include <catch2/catch.hpp>
 #include <cstdint>
+#include <vector>
 
 #include "sph/detail/record_buffer.hpp"
+#include "sph/memory_use.hpp"
 
 using sph::detail::RecordBuffer;
 
@@ -45,4 +48,17 @@ TEST_CASE("one record block serves both record types without growing", "[record_
   REQUIRE(larger.size() == m);
   CHECK(buffer.bytes() == m * sizeof(Wide) + m * sizeof(Wide) / 8);
   CHECK(reinterpret_cast<std::uintptr_t>(larger.data()) % 64 == 0);
+}
+
+TEST_CASE("an overwritten array grows by an eighth, not by doubling", "[record_buffer]") {
+  std::vector<std::uint32_t> v(1000, 7u);
+  const std::size_t before = v.capacity();
+  sph::resize_discarding(v, 1001);  // a plain resize would take max(2 * 1000, 1001)
+  CHECK(v.size() == 1001);
+  CHECK(v.capacity() == 1001 + 1001 / 8);
+  CHECK(v.capacity() < 2 * before);
+  const std::size_t grown = v.capacity();
+  sph::resize_discarding(v, 900);  // shrinking keeps the block
+  CHECK(v.size() == 900);
+  CHECK(v.capacity() == grown);
 }

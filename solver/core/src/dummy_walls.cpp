@@ -62,8 +62,8 @@ void DummyWalls<D>::find_neighbours(const CellGrid<D>& grid, const Particles<D>&
     if (fill) {
       offset_[0] = 0;
       for (std::size_t w = 0; w < n; ++w) offset_[w + 1] += offset_[w];
-      source_.resize(offset_[n]);
-      shift_.resize(offset_[n]);
+      resize_discarding(source_, offset_[n]);
+      resize_discarding(shift_, offset_[n]);
     }
 #pragma omp parallel for schedule(static)
     for (std::size_t w = 0; w < n; ++w) {

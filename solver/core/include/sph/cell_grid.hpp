@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "sph/box.hpp"
+#include "sph/memory_use.hpp"
 #include "sph/vec.hpp"
 
 namespace sph {
@@ -91,8 +92,8 @@ class CellGrid {
 
   void build(const Vec<D>* x, std::size_t n) {
     size_ = n;
-    cell_of_.resize(n);
-    order_.resize(n + order_padding);
+    resize_discarding(cell_of_, n);
+    resize_discarding(order_, n + order_padding);
     std::fill(order_.begin() + n, order_.end(), 0u);
     std::fill(cell_start_.begin(), cell_start_.end(), 0u);
 #pragma omp parallel for schedule(static)

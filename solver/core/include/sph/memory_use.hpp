@@ -23,4 +23,16 @@ std::size_t bytes_of(const V&... v) {
   return (bytes_of(v) + ...);
 }
 
+// Resizes an array whose contents are about to be overwritten. Growing past its
+// capacity frees the old block before the new one is taken, so the peak holds one
+// block, not both, and leaves an eighth to spare instead of a plain resize's doubling.
+template <class T>
+void resize_discarding(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    v = std::vector<T>();
+    v.reserve(n + n / 8);
+  }
+  v.resize(n);
+}
+
 }  // namespace sph

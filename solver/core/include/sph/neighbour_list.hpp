@@ -86,9 +86,9 @@ class NeighbourList {
           offset_[i + 1] = static_cast<std::uint32_t>(next);
         }
         if (compact())
-          stream_.resize(offset_[targets] + chunk);  // a chunk may read past the last entry
+          resize_discarding(stream_, offset_[targets] + chunk);  // a chunk may read past the last entry
         else
-          entries_.resize(offset_[targets]);
+          resize_discarding(entries_, offset_[targets]);
       }
 #pragma omp parallel for schedule(dynamic, 8) reduction(max : max_count)
       for (std::size_t cell = 0; cell < grid.cell_count(); ++cell) {

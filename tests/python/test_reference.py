@@ -8,6 +8,9 @@ Where there is none the last bits may legitimately differ, so the comparison is
 skipped there, with the reason, rather than loosened.
 """
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -47,3 +50,14 @@ def test_every_set_holds_both_files_of_a_case_or_neither():
         for name in CASES:
             d = REFERENCE / name / s["dir"]
             assert (d / "diagnostics.csv").exists() == (d / "final_frame.sha256").exists(), (name, s)
+
+
+def test_refresh_refuses_a_partial_new_set_and_an_unknown_case():
+    """A set listed in isa.json is every case's reference on its machines: --add-isa must
+    record them all, so it refuses --only; an unknown case name is an input error."""
+    root = Path(__file__).resolve().parents[2]
+    for extra in (["--add-isa", "--only", next(iter(CASES))], ["--only", "no_such_case"]):
+        r = subprocess.run([sys.executable, "-m", "tests.reference.refresh", *extra], cwd=root,
+                           capture_output=True, text=True, env={**os.environ, "SPH_EXE": "/nonexistent"})
+        assert r.returncode == 2, r.stderr
+        assert r.stderr.count("\n") == 1 and r.stderr.startswith("refresh: "), r.stderr

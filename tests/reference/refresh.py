@@ -7,8 +7,8 @@ frame (raw binary doubles: the whole state, bit for bit), in the set of this
 machine's instruction set (isa.py). A refresh for an intended change drops the
 refreshed cases' outputs of every other instruction set (they no longer hold:
 those machines then skip the case until they refresh it). `--add-isa` records a
-set for an instruction set not stored yet, from the unchanged code; it refuses to
-touch a set that exists.
+set for an instruction set not stored yet, from the unchanged code, of every case
+(not with --only); it refuses to touch a set that exists.
 """
 
 import argparse
@@ -38,6 +38,15 @@ def main() -> int:
     parser.add_argument("--add-isa", action="store_true",
                         help="record a set for this machine's instruction set, which has none yet")
     args = parser.parse_args()
+    unknown = [n for n in args.only if n not in CASES]
+    if unknown:
+        print(f"refresh: --only: no case {', '.join(unknown)}; the cases are {', '.join(CASES)}",
+              file=sys.stderr)
+        return 2
+    if args.add_isa and set(args.only) != set(CASES):
+        # A listed set is the reference of every case on its machines: it must hold them all.
+        print("refresh: --add-isa records every case; it does not take --only", file=sys.stderr)
+        return 2
     exe = os.environ.get("SPH_EXE") or str(ROOT / "build" / "release" / "solver" / "app" / "sph")
     isa = machine_isa()
     directory = set_dir(isa)

@@ -57,13 +57,26 @@ void DummyWalls<D>::find_neighbours(const CellGrid<D>& grid, const Particles<D>&
   const double radius2 = radius * radius;
   const std::uint32_t* order = grid.order().data();
   const std::uint32_t sources = static_cast<std::uint32_t>(begin_);
+  // The grid's shifts are 0 or -+L_a on each axis, each made by one addition to zero.
+  const auto code_of = [](const Vec<D>& shift) {
+    int code = 0, weight = 1;
+    for (int a = 0; a < D; ++a, weight *= 3) code += ((shift[a] > 0.0) - (shift[a] < 0.0) + 1) * weight;
+    return static_cast<std::uint8_t>(code);
+  };
+  for (int c = 0; c < shift_codes; ++c) {
+    int rest = c;
+    for (int a = 0; a < D; ++a, rest /= 3) {
+      const double L = grid.region().length(a);
+      shift_table_[c][a] = rest % 3 == 0 ? 0.0 - L : rest % 3 == 2 ? 0.0 + L : 0.0;
+    }
+  }
   // Count, scan, fill (as the fluid list): the entries of w are in the cell-sweep order.
   for (int fill = 0; fill < 2; ++fill) {
     if (fill) {
       offset_[0] = 0;
       for (std::size_t w = 0; w < n; ++w) offset_[w + 1] += offset_[w];
       resize_discarding(source_, offset_[n]);
-      resize_discarding(shift_, offset_[n]);
+      resize_discarding(shift_code_, offset_[n]);
     }
 #pragma omp parallel for schedule(static)
     for (std::size_t w = 0; w < n; ++w) {
@@ -78,7 +91,7 @@ void DummyWalls<D>::find_neighbours(const CellGrid<D>& grid, const Particles<D>&
           if (norm2(x - (p.position[j] + ranges[r].shift)) >= radius2) continue;
           if (fill) {
             source_[offset_[w] + found] = j;
-            shift_[offset_[w] + found] = ranges[r].shift;
+            shift_code_[offset_[w] + found] = code_of(ranges[r].shift);
           }
           ++found;
         }
@@ -122,7 +135,7 @@ void DummyWalls<D>::update_with(Particles<D>& p, const std::vector<Eos>& eos, bo
     Vec<D> sum_uw{};
     for (std::uint32_t e = offset_[w]; e < offset_[w + 1]; ++e) {
       const std::uint32_t j = source_[e];
-      const Vec<D> r = x - (p.position[j] + shift_[e]);
+      const Vec<D> r = x - (p.position[j] + shift_table_[shift_code_[e]]);
       const double r2 = norm2(r);
       if (r2 >= support2) continue;
       const double W = kernel.value(std::sqrt(r2));

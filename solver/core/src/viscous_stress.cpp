@@ -159,11 +159,11 @@ class StressTranspose final : public ViscousStressTerm<D> {
     for (std::size_t w = 0; w < n; ++w) {
       const Vec<D>& x = walls.position(w);
       const std::span<const std::uint32_t> sources = walls.neighbour_sources(w);
-      const std::span<const Vec<D>> shifts = walls.neighbour_shifts(w);
+      const std::span<const std::uint8_t> shifts = walls.neighbour_shift_codes(w);
       double sum_w = 0.0, G[4] = {0.0, 0.0, 0.0, 0.0};
       for (std::size_t e = 0; e < sources.size(); ++e) {
         const std::uint32_t j = sources[e];
-        const double r2 = norm2(x - (p.position[j] + shifts[e]));
+        const double r2 = norm2(x - (p.position[j] + walls.shift(shifts[e])));
         if (r2 >= support2) continue;
         const double W = kernel_.value(std::sqrt(r2));
         sum_w += W;

@@ -41,6 +41,7 @@
 // Layout: the copies follow the fluid and the mirror particles in Particles,
 // phase by phase: index begin() + k * walls + w. They are sources only.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -114,7 +115,7 @@ class DummyWalls {
   std::size_t near_wall_count() const { return near_.size(); }
   // The wall particles' own neighbour lists (the walls themselves are the scene's).
   std::size_t bytes() const {
-    return bytes_of(offset_, source_, near_) + bytes_of(shift_) + bytes_of(near_flag_);
+    return bytes_of(offset_, source_, near_) + bytes_of(shift_code_, near_flag_);
   }
 
   // Appends the copies after the fluid and mirror particles (positions, masses, phases).
@@ -143,9 +144,11 @@ class DummyWalls {
   std::span<const std::uint32_t> neighbour_sources(std::size_t w) const {
     return {source_.data() + offset_[w], offset_[w + 1] - offset_[w]};
   }
-  std::span<const Vec<D>> neighbour_shifts(std::size_t w) const {
-    return {shift_.data() + offset_[w], offset_[w + 1] - offset_[w]};
+  // The code of each neighbour's periodic shift; shift(code) is the shift itself.
+  std::span<const std::uint8_t> neighbour_shift_codes(std::size_t w) const {
+    return {shift_code_.data() + offset_[w], offset_[w + 1] - offset_[w]};
   }
+  const Vec<D>& shift(std::uint8_t code) const { return shift_table_[code]; }
   // The momentum and continuity passes see different wall velocities.
   bool splits_passes() const {
     return active() && (no_slip_ || walls_.divergence_velocity == WallDivergenceVelocity::Wall);
@@ -165,9 +168,13 @@ class DummyWalls {
   std::size_t begin_ = 0;
   bool no_slip_ = false;  // some wall particle is no-slip
   // Neighbours of wall particle w: entries [offset_[w], offset_[w+1]), the source
-  // index and the periodic shift of its image (x_j + shift).
+  // index and the code of the periodic shift of its image (x_j + shift_table_[code]):
+  // a byte, not the 16 of the shift itself. Code = sum (k_a + 1) 3^a for a shift of
+  // k_a L_a along axis a; the table holds the grid's own values (0 or -+L_a), bit for bit.
+  static constexpr int shift_codes = D == 2 ? 9 : 27;
   std::vector<std::uint32_t> offset_, source_;
-  std::vector<Vec<D>> shift_;
+  std::vector<std::uint8_t> shift_code_;
+  std::array<Vec<D>, shift_codes> shift_table_{};
   std::vector<std::uint32_t> near_;  // fluid particles within the list radius of a wall
   std::vector<std::uint8_t> near_flag_;
 };

@@ -34,8 +34,10 @@ if(SPH_NATIVE AND NOT SPH_SANITIZE)
 endif()
 if(SPH_SANITIZE)
   # No recovery: undefined behaviour fails the test that meets it.
+  # -Wmaybe-uninitialized: at the preset's -O1, GCC 12 flags libstdc++'s own std::regex
+  # (std::function inside _NFA) under the sanitizers, a false positive of the headers.
   target_compile_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-                                                -fno-omit-frame-pointer)
+                                                -fno-omit-frame-pointer -Wno-maybe-uninitialized)
   target_link_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 

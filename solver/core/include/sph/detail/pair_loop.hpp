@@ -5,13 +5,14 @@
 // (solver/core/CMakeLists.txt), so they compile in parallel; within one, per
 // combination of the optional terms a part of the right-hand side reads (the
 // momentum part sees the viscosities, the continuity part XSPH and the density
-// diffusion), so a term that is off is not compiled in.
+// diffusion, whose gradient is computed or prescribed), so a term that is off is not
+// compiled in.
 //
 // Besides the loop, the passes that precede it, each only for what needs it:
 //   number density   sigma_i = sum_j W_ij (FormulationTraits::number_density; the solver
 //                    runs it and mirrors it, before the pressure: rho = m sigma may follow)
 //   density gradient the renormalised <grad rho>_i of delta-SPH, within each phase, before
-//                    every continuity part while density_diffusion is on
+//                    every continuity part while density_diffusion is on (antuono)
 // and after the step the light phase's transport-velocity shift (Rezavand et al. 2020).
 //
 // Gather form: each fluid particle sums its own neighbours in the list's fixed
@@ -42,39 +43,45 @@
 
 namespace sph::detail {
 
+// The density diffusion's <grad rho>: none (no diffusion), computed by delta-SPH's pre-pass
+// (antuono) or the phase's own, prescribed (fourtakas, molteni_colagrossi), which needs no
+// per-particle field: every pair it counts is of one phase.
+enum class DiffusionGradient { none, computed, prescribed };
+
 // The optional terms a case switches on.
-template <bool ArtificialViscosity, bool LaminarViscosity, bool Xsph, bool DensityDiffusion>
+template <bool ArtificialViscosity, bool LaminarViscosity, bool Xsph, DiffusionGradient Diffusion>
 struct Options {
   static constexpr bool artificial_viscosity = ArtificialViscosity;
   static constexpr bool laminar_viscosity = LaminarViscosity;
   static constexpr bool xsph = Xsph;
-  static constexpr bool density_diffusion = DensityDiffusion;
+  static constexpr DiffusionGradient diffusion = Diffusion;
 };
 
-// The source record: the common fields, the mass where w is not m/rho, the delta-SPH fields
-// while the density diffusion is on.
-template <int D, bool Mass, bool Gradient>
-struct SourceFor {
-  using type = terms::Source<D>;
+// The source record: the common fields, the mass where w is not m/rho, with the density
+// diffusion V = m/rho, and with delta-SPH the density gradient.
+template <int D, bool Mass, DiffusionGradient Diffusion>
+struct SourceFor;
+template <int D, bool Mass>
+struct SourceFor<D, Mass, DiffusionGradient::none> {
+  using type = std::conditional_t<Mass, terms::Source<D, terms::MassField>, terms::Source<D>>;
 };
-template <int D>
-struct SourceFor<D, true, false> {
-  using type = terms::Source<D, terms::MassField>;
+template <int D, bool Mass>
+struct SourceFor<D, Mass, DiffusionGradient::prescribed> {
+  using type = std::conditional_t<Mass, terms::Source<D, terms::MassField, terms::VolumeField>,
+                                  terms::Source<D, terms::VolumeField>>;
 };
-template <int D>
-struct SourceFor<D, false, true> {
-  using type = terms::Source<D, terms::DensityGradientField<D>>;
-};
-template <int D>
-struct SourceFor<D, true, true> {
-  using type = terms::Source<D, terms::MassField, terms::DensityGradientField<D>>;
+template <int D, bool Mass>
+struct SourceFor<D, Mass, DiffusionGradient::computed> {
+  using type =
+      std::conditional_t<Mass, terms::Source<D, terms::MassField, terms::DensityGradientField<D>>,
+                         terms::Source<D, terms::DensityGradientField<D>>>;
 };
 
 // What a pass gathers per particle (fluid and mirror) besides the position and velocity
 // the particles already hold: the formulation's weight and pressure term, the density, the
-// phase as a double (so the vectorised loop can compare it), and with the density diffusion
-// V = m/rho and the delta-SPH gradient (which its pre-pass writes here). 32 bytes (64 with
-// the delta-SPH fields) where a whole record, with a copy of x and u, was 64 (88): the
+// phase as a double (so the vectorised loop can compare it), and with delta-SPH V = m/rho
+// and the density gradient (which its pre-pass writes here). 32 bytes (64 with the
+// delta-SPH fields) where a whole record, with a copy of x and u, was 64 (88): the
 // particle state is not copied. Padded to a power of two: a record that straddles cache lines
 // cost the dam break (56 unpadded bytes) a further ~5% (docs/performance.md).
 template <int D, bool Gradient>
@@ -90,8 +97,10 @@ struct alignas(64) Gathered<D, true> {
 
 // The source record of neighbour j, assembled where the loop reads it: x, u (and m) from
 // the particles, the rest from the pass's gathered fields. Every value is the one a
-// gathered copy of the whole record held, so the sums are bitwise those of a copy.
-template <int D, class Source, class G>
+// gathered copy of the whole record held, so the sums are bitwise those of a copy. Where the
+// fields hold no volume (prescribed gradients) V = m/rho is the weight itself if the
+// formulation weighs by volume (the same quotient, so the same bits), else divided here.
+template <int D, class Source, class G, bool WeightIsVolume = false>
 struct SourceReader {
   const Vec<D>* x;
   const Vec<D>* u;
@@ -112,6 +121,11 @@ struct SourceReader {
     if constexpr (std::is_base_of_v<terms::DensityGradientField<D>, Source>) {
       s.volume = gathered[j].volume;
       for (int a = 0; a < D; ++a) s.density_gradient[a] = gathered[j].density_gradient[a];
+    } else if constexpr (std::is_base_of_v<terms::VolumeField, Source>) {
+      if constexpr (WeightIsVolume)
+        s.volume = s.w;
+      else
+        s.volume = m[j] / s.rho;
     }
     return s;
   }
@@ -133,8 +147,7 @@ struct LoopState {
                               config.artificial_viscosity_alpha, config.artificial_viscosity_beta},
         laminar_viscosity_{viscous_regularisation * config.h * config.h},
         xsph_{config.xsph_epsilon},
-        diffusion_{config.density_diffusion * config.h},
-        diffusion_model_(config.density_diffusion_model) {
+        diffusion_{config.density_diffusion * config.h} {
     if (config.phases.size() > max_phases)
       throw std::invalid_argument("phases: at most 4 phases are supported");
     for (std::size_t a = 0; a < config.phases.size(); ++a) {
@@ -142,7 +155,7 @@ struct LoopState {
       dynamic_viscosity_[a] = config.phases[a].dynamic_viscosity();
       eos_[a] = config.phases[a].eos;
       heaviest_ = std::max(heaviest_, config.phases[a].eos.rho0());
-      if (diffusion_model_ == DensityDiffusionModel::Fourtakas)
+      if (config.density_diffusion_model == DensityDiffusionModel::Fourtakas)
         prescribed_gradient_[a] = (eos_[a].rho0() / (sound_speed_[a] * sound_speed_[a])) * gravity_;
     }
     phase_count_ = config.phases.size();
@@ -156,8 +169,7 @@ struct LoopState {
   typename Types::Viscosity laminar_viscosity_;
   Xsph xsph_;
   terms::DensityDiffusion diffusion_;
-  DensityDiffusionModel diffusion_model_;
-  std::array<Vec<D>, max_phases> prescribed_gradient_{};  // per phase, unless antuono
+  std::array<Vec<D>, max_phases> prescribed_gradient_{};  // per phase: fourtakas' (else zero)
   std::array<double, max_phases> sound_speed_{};
   std::array<double, max_phases> dynamic_viscosity_{};
   std::array<Eos, max_phases> eos_{};
@@ -198,9 +210,9 @@ void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourCo
 // It reads the sources as the pair loop does (x, rho, V = m/rho, phase) and sums like it, one
 // SIMD lane per neighbour (the other phase masked to zero), into the gathered fields' own
 // density_gradient: fluid particle i writes only its own, which no other reads in the pass.
-template <int D, class Kernel, class F, bool Periodic, class Source, class G>
+template <int D, class Kernel, class F, bool Periodic, class Source, class G, bool W>
 void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,
-                           const SourceReader<D, Source, G>& source, G* gathered,
+                           const SourceReader<D, Source, G, W>& source, G* gathered,
                            const double (*shifts)[D]) {
   static_assert(D == 2, "the density-gradient pre-pass is written for 2D");
   const Particles<D>& p = context.particles;
@@ -282,18 +294,6 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
   }
 }
 
-// The diffusion's density gradients where they are not computed (fourtakas: the phase's
-// hydrostatic rho0 g / c0^2, molteni_colagrossi: zero): every particle, fluid, image and
-// wall, takes its phase's, so psi_ij holds no gradient of another phase.
-template <int D, class Kernel, class F, class G>
-void prescribed_density_gradient(const LoopState<D, Kernel, F>& state, const Particles<D>& p,
-                                 G* gathered) {
-#pragma omp parallel for schedule(static)
-  for (std::size_t j = 0; j < p.size(); ++j)
-    for (int a = 0; a < D; ++a)
-      gathered[j].density_gradient[a] = state.prescribed_gradient_[p.phase[j]][a];
-}
-
 // The loop over the neighbours of every fluid particle, for the part (Momentum,
 // Continuity) and the optional terms Opt. `keep_xsph`: the XSPH velocity is stored (the
 // momentum part leaves the last continuity part's in place).
@@ -303,10 +303,12 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   using Types = FormulationTypes<F>;
   using Weighting = typename Types::Weighting;
   constexpr bool xsph = Opt::xsph && Continuity;
-  constexpr bool diffusion = Opt::density_diffusion && Continuity;
+  constexpr DiffusionGradient gradient = Continuity ? Opt::diffusion : DiffusionGradient::none;
+  constexpr bool diffusion = gradient != DiffusionGradient::none;
+  constexpr bool computed_gradient = gradient == DiffusionGradient::computed;
   constexpr bool viscous = Momentum && (Opt::artificial_viscosity || Opt::laminar_viscosity);
-  using Source = typename SourceFor<D, Types::number_density, diffusion>::type;
-  using G = Gathered<D, diffusion>;
+  using Source = typename SourceFor<D, Types::number_density, gradient>::type;
+  using G = Gathered<D, computed_gradient>;
   using Target = terms::Target<D>;
   const Particles<D>& p = context.particles;
 
@@ -325,10 +327,11 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     }
     s.rho = p.density[j];
     s.phase = p.phase[j];
-    if constexpr (diffusion) s.volume = p.mass[j] / p.density[j];
+    if constexpr (computed_gradient) s.volume = p.mass[j] / p.density[j];
   }
-  const SourceReader<D, Source, G> source{p.position.data(), p.velocity.data(), p.mass.data(),
-                                          gathered.data()};
+  constexpr bool weight_is_volume = std::is_same_v<Weighting, terms::VolumeWeighting>;
+  const SourceReader<D, Source, G, weight_is_volume> source{p.position.data(), p.velocity.data(),
+                                                            p.mass.data(), gathered.data()};
   state.gather_seconds_ +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - gather_start).count();
   out.resize(p.fluid_count, keep_xsph);
@@ -338,13 +341,8 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   double shifts[NeighbourList<D>::max_shifts][D];
   for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
     for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
-  if constexpr (diffusion) {
-    if (state.diffusion_model_ == DensityDiffusionModel::Antuono)
-      density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(),
-                                                    shifts);
-    else
-      prescribed_density_gradient(state, p, gathered.data());
-  }
+  if constexpr (computed_gradient)
+    density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(), shifts);
   const G* own = gathered.data();
   const std::size_t fluid = p.fluid_count;
   const double support2 = state.kernel_.support2();
@@ -379,8 +377,13 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     ti.phase_sound_speed = state.sound_speed_.data();
     ti.phase_viscosity = state.dynamic_viscosity_.data();
     double gi[3] = {0.0, 0.0, 0.0};  // <grad rho>_i (density diffusion)
-    if constexpr (diffusion)
+    if constexpr (computed_gradient)
       for (int a = 0; a < D; ++a) gi[a] = own[i].density_gradient[a];
+    // Prescribed: <grad rho>_i + <grad rho>_j is twice the phase's wherever the pair counts.
+    double gij[3] = {0.0, 0.0, 0.0};
+    if constexpr (gradient == DiffusionGradient::prescribed)
+      for (int a = 0; a < D; ++a)
+        gij[a] = state.prescribed_gradient_[ti.phase][a] + state.prescribed_gradient_[ti.phase][a];
     // Named scalar accumulators, one per channel component (the third is unused
     // in 2D), so that the loop vectorises: one lane per neighbour.
     double density_sum = 0.0, diffusion_sum = 0.0;
@@ -411,7 +414,10 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
       if constexpr (Continuity) density_sum += density_term.pair(ti, s, ud, dist, grad);
       if constexpr (diffusion) {
         double g_dot_x = 0.0;
-        for (int a = 0; a < D; ++a) g_dot_x += (gi[a] + s.density_gradient[a]) * d[a];
+        if constexpr (computed_gradient)
+          for (int a = 0; a < D; ++a) g_dot_x += (gi[a] + s.density_gradient[a]) * d[a];
+        else
+          for (int a = 0; a < D; ++a) g_dot_x += gij[a] * d[a];
         diffusion_sum += diffusion_term.pair(ti, s, g_dot_x, grad);
       }
       if constexpr (Momentum) {
@@ -496,8 +502,9 @@ class PairLoop final : public PairForces<D> {
   using Types = FormulationTypes<Formulation>;
   // The options each part reads: the momentum part is the same loop whatever XSPH and the
   // density diffusion, the continuity part whatever the viscosities (fewer instantiations).
-  using MomentumOpt = Options<Opt::artificial_viscosity, Opt::laminar_viscosity, false, false>;
-  using ContinuityOpt = Options<false, false, Opt::xsph, Opt::density_diffusion>;
+  using MomentumOpt =
+      Options<Opt::artificial_viscosity, Opt::laminar_viscosity, false, DiffusionGradient::none>;
+  using ContinuityOpt = Options<false, false, Opt::xsph, Opt::diffusion>;
 
  public:
   explicit PairLoop(const PhysicsConfig<D>& config) : state_(config) {}
@@ -557,10 +564,17 @@ std::unique_ptr<PairForces<D>> pick_diffusion(const PhysicsConfig<D>& c) {
           "density_diffusion: formulation '{}' sums its density (rho = m sigma): there is no "
           "continuity equation to diffuse; set density_diffusion = 0",
           Formulation::info.name));
+    else if (c.density_diffusion_model == DensityDiffusionModel::Antuono)
+      return std::make_unique<
+          PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, DiffusionGradient::computed>>>(
+          c);
     else
-      return std::make_unique<PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, true>>>(c);
+      return std::make_unique<
+          PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, DiffusionGradient::prescribed>>>(
+          c);
   }
-  return std::make_unique<PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, false>>>(c);
+  return std::make_unique<
+      PairLoop<D, Kernel, Formulation, Options<AV, Visc, Xsph, DiffusionGradient::none>>>(c);
 }
 
 template <class Formulation, class Kernel, int D, bool AV, bool Visc>

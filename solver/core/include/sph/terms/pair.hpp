@@ -55,10 +55,12 @@ struct Source : Extra... {
 struct MassField {
   double m;
 };
-// delta-SPH density diffusion: V = m/rho and the renormalised density gradient.
-template <int D>
-struct DensityGradientField {
+// The density diffusion: V = m/rho; with delta-SPH also its renormalised density gradient.
+struct VolumeField {
   double volume;
+};
+template <int D>
+struct DensityGradientField : VolumeField {
   double density_gradient[D];
 };
 

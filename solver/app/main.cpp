@@ -8,6 +8,7 @@
 // Every error is one line on stderr.
 
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -126,6 +127,12 @@ void print_catalogue() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every array above 128 KiB is mapped and given back when freed. glibc otherwise raises
+  // this threshold to the largest block freed so far (the scene's arrays as they grow), and
+  // the solver's arrays below it then come from the heap, among the scene's freed
+  // temporaries, which stay resident: 24 bytes a particle of the dam break at 160k
+  // (docs/performance.md, "The heap's share").
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   CLI::App app{"sph2phase: two-phase SPH, formulations compared on one harness"};
   app.require_subcommand(1);
 

@@ -61,11 +61,13 @@ MemoryEstimate estimate_memory(const PhysicsConfig<2>& c, double n, double g, st
   fluid += 80.0 + 8.0 * t + 17.0 + 2.0 * (121.0 + 8.0 * t);
   fluid += 80.0;  // probes: a colour-field snapshot and its grid, contour grids at dx/2
   // Per particle of fluid or mirror: the cell grid, the pair loop's gathered fields (32
-  // bytes, 64 with the delta-SPH fields while the density diffusion is on; the block keeps
+  // bytes, 64 with delta-SPH's fields, the default density diffusion; the block keeps
   // an eighth to spare), the CSF, the full viscous stress's record.
   const FormulationEntry* f = find_formulation(c.formulation);
   const bool number_density = f && f->traits.number_density;
-  const double record = (c.density_diffusion_on() ? 64.0 : 32.0) * 9.0 / 8.0;
+  const bool gradient_fields = c.density_diffusion_on() &&
+                               c.density_diffusion_model == DensityDiffusionModel::Antuono;
+  const double record = (gradient_fields ? 64.0 : 32.0) * 9.0 / 8.0;
   const bool csf = c.surface_tension_on() && !c.cohesion();
   double any = 8.0 + record + (csf ? 48.0 : 0.0) + (c.full_viscous_stress() ? 80.0 : 0.0);
   // What some formulations add: sigma of every particle, the light phase's position shift.

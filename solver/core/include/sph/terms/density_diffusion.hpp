@@ -16,7 +16,8 @@
 //                       rho0 [(1 + rho0 g.x_ji / B)^(1/gamma) - 1] from rho_j - rho_i; to first
 //                       order in rho0 g r / B (1e-3 to 1e-2 at c0 = 10 sqrt(g H)) that is
 //                       (rho0 / c0^2) g.x_ji, this. Linearised, it keeps psi antisymmetric, so
-//                       it moves no mass, and needs no power a pair;
+//                       it moves no mass, and needs no power a pair (nor a pre-pass, nor a
+//                       per-particle field: the pair loop takes the target phase's);
 //   molteni_colagrossi  zero (Molteni & Colagrossi 2009, Comput. Phys. Commun. 180, 861): it
 //                       diffuses the hydrostatic gradient too, ~2 delta rho0 g / c0 at a
 //                       support the free surface or an interface cuts.

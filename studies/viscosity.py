@@ -8,7 +8,9 @@
 formulation x resolutions x test cases) and writes hysing_case<N>.md/.csv/.json
 (the benchmark's figures, their relative errors against MooNMD, wall time per
 run), hysing_case<N>_rise_velocity.md (the rise velocity against MooNMD's at
-t = 0.5 ... 2.5, and after the time shift that best fits the whole curve) and, per test case, the centroid, rise velocity and circularity against
+t = 0.5 ... 2.5, and after the time shift that best fits the whole curve),
+hysing_case<N>_acoustics.md (the tank's acoustic mode in the rise velocity: its
+period against 2 H / c, its rms, and the peak averaged over that period) and, per test case, the centroid, rise velocity and circularity against
 time next to the reference curves, the bubble at t = 3 against MooNMD's
 interface and, when the runs wrote frames in between (output.frame_interval),
 hysing_case<N>_shapes.png: every run's bubble at its frame times. `reynolds` (reynolds.toml) runs rising_bubble with laminar viscosity
@@ -123,6 +125,78 @@ def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
     return row
 
 
+# The tank's height (hysing_bubble: [0, 1] x [0, 2], walls top and bottom).
+TANK_HEIGHT = 2.0
+# Where the modulation is read: after the start's transient, before the late deceleration.
+MODULATION_WINDOW = (0.3, 1.3)
+ACOUSTIC_COLUMNS = ["formulation", "resolution", "h_over_dx", "sound_speed_heavy", "density_reinit_interval",
+                    "column_period", "modulation_period", "modulation_rms", "u_max_error",
+                    "u_max_period_mean_error"]
+
+
+def column_period(sound_speed: float, height: float = TANK_HEIGHT) -> float:
+    """The fundamental of a column closed at both ends, 2 H / c: a standing wave of half a wavelength."""
+    return 2.0 * height / sound_speed
+
+
+def modulation(t, u, ref_t, ref_u, window=MODULATION_WINDOW) -> tuple[float, float]:
+    """The dominant period and the rms of u - u_ref over the window, after a quadratic trend (the
+    slow part of the error) is taken out: the oscillation that rides on the rise velocity."""
+    import numpy as np
+
+    step = 0.002
+    times = np.arange(window[0], window[1], step)
+    e = np.interp(times, t, u) - np.interp(times, ref_t, ref_u)
+    e = e - np.polyval(np.polyfit(times, e, 2), times)
+    pad = 8 * len(times)  # zero padding: the peak's frequency to an eighth of a bin
+    spectrum = np.abs(np.fft.rfft(e * np.hanning(len(e)), pad))
+    frequency = np.fft.rfftfreq(pad, step)
+    # At least three periods in the window: a slower deviation is the flow's own (the early lag,
+    # the late excess), which the quadratic trend does not wholly take out.
+    lowest = int(np.ceil(3.0 / (window[1] - window[0]) * pad * step))
+    k = lowest + int(np.argmax(spectrum[lowest:]))
+    return float(1.0 / frequency[k]), float(np.std(e))
+
+
+def period_mean(t, u, period, times):
+    """u averaged over one period centred at each of `times` (trapezoidal, on the samples)."""
+    import numpy as np
+
+    out = []
+    for c in times:
+        m = (t >= c - period / 2) & (t <= c + period / 2)
+        out.append(np.trapz(u[m], t[m]) / (t[m][-1] - t[m][0]))
+    return np.array(out)
+
+
+def period_mean_peak_error(t, u, ref_t, ref_u, period, window=(0.5, 1.3)) -> float:
+    """The relative error of the largest one-period mean of u against the same mean of u_ref: a
+    peak that an oscillation of that period does not decide."""
+    import numpy as np
+
+    times = np.linspace(*window, 161)
+    ours = period_mean(np.asarray(t), np.asarray(u), period, times).max()
+    reference = period_mean(np.asarray(ref_t), np.asarray(ref_u), period, times).max()
+    return float(ours / reference - 1.0)
+
+
+def acoustic_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
+    """The column's acoustic mode in the rise velocity: its period against 2 H / c, its rms, and
+    the peak's error raw and averaged over that period."""
+    d = res.diagnostics()
+    row = {k: ctx.value(res, k) for k in ("formulation", "resolution", "h_over_dx", "sound_speed_heavy",
+                                          "density_reinit_interval")}
+    period = column_period(float(row["sound_speed_heavy"]))
+    measured, rms = modulation(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
+    u_ref_max = float(ref["rise_velocity"].max())
+    row.update(column_period=round(period, 4), modulation_period=round(measured, 4),
+               modulation_rms=round(rms / u_ref_max, 4),
+               u_max_error=round(float(d["rise_velocity"].max()) / u_ref_max - 1, 4),
+               u_max_period_mean_error=round(period_mean_peak_error(
+                   d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"], period), 4))
+    return row
+
+
 def hysing(ctx: sweep.Context) -> None:
     from .frames import nearest_frame
     from .plots import formulation_style, plt
@@ -148,6 +222,14 @@ def hysing(ctx: sweep.Context) -> None:
         ctx.table(delay_rows, DELAY_COLUMNS, f"hysing_case{tc}_rise_velocity",
                   f"test case {tc}: the rise velocity against MooNMD's at fixed times, and after "
                   f"the delay that best fits the whole curve")
+        acoustic_rows = [acoustic_row(ctx, r, ref) for r in results if ctx.value(r, "test_case") == tc
+                         and r.status == "completed"
+                         and float(r.diagnostics()["t"][-1]) >= MODULATION_WINDOW[1]]
+        ctx.table(acoustic_rows, ACOUSTIC_COLUMNS, f"hysing_case{tc}_acoustics",
+                  f"test case {tc}: the column's acoustic mode in the rise velocity (period 2 H / c), "
+                  f"and the peak averaged over it")
+        if acoustic_rows:
+            acoustic_figure(ctx, tc, ref)
 
         fig, axes = plt.subplots(len(formulations), 3, figsize=(14, 4 * len(formulations)),
                                  sharex=True, squeeze=False)
@@ -179,6 +261,9 @@ def hysing(ctx: sweep.Context) -> None:
         for ax, f in zip(axes[0], formulations):
             finest = max(ctx.find(test_case=tc, formulation=f),
                          key=lambda r: ctx.value(r, "resolution"))
+            if not (finest.directory / "frames" / "frames.pvd").exists():
+                ax.set_axis_off()  # a spec without frames (output.frame_interval = 0)
+                continue
             t, frame = nearest_frame(finest.directory, 3.0)
             light = frame["phase"] > 0.5
             ax.plot(frame["x"][light], frame["y"][light], ".", ms=2, color="tab:blue",
@@ -197,6 +282,36 @@ def hysing(ctx: sweep.Context) -> None:
         shape_history(ctx, tc)
 
 
+def acoustic_figure(ctx: sweep.Context, tc, ref) -> None:
+    """u / u_MooNMD - 1 against t for every completed run, one panel a resolution."""
+    import numpy as np
+
+    from .plots import plt
+
+    runs = [r for r in ctx.results if ctx.value(r, "test_case") == tc and r.status == "completed"]
+    resolutions = sorted({ctx.value(r, "resolution") for r in runs})
+    fig, axes = plt.subplots(1, len(resolutions), figsize=(6 * len(resolutions), 3.8), squeeze=False)
+    for ax, n in zip(axes[0], resolutions):
+        for res in (r for r in runs if ctx.value(r, "resolution") == n):
+            d = res.diagnostics()
+            c = float(ctx.value(res, "sound_speed_heavy"))
+            keep = d["t"] >= 0.1
+            error = d["rise_velocity"][keep] / np.interp(d["t"][keep], ref["t"], ref["rise_velocity"]) - 1
+            ax.plot(d["t"][keep], 100 * error, lw=1,
+                    label=f"c = {c:g}, h/dx = {ctx.value(res, 'h_over_dx')}, "
+                          f"re-init every {ctx.value(res, 'density_reinit_interval')} (2H/c = {column_period(c):.3f})")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("t")
+        ax.set_ylabel("u / u_MooNMD - 1 (%)")
+        ax.set_title(f"R/dx = {n}", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"test case {tc}: the rise velocity's error, and the tank's acoustic mode in it", fontsize=10)
+    fig.tight_layout()
+    ctx.figure(fig, f"hysing_case{tc}_acoustics.png",
+               f"test case {tc}: the rise velocity's error against t", dpi=90)
+
+
 # At most this many frame times a run in the shape history: columns stay legible.
 SHAPE_HISTORY_COLUMNS = 6
 
@@ -207,7 +322,8 @@ def shape_history(ctx: sweep.Context, tc) -> None:
     from .frames import frame_index, read_frame
     from .plots import formulation_style, plt
 
-    runs = [r for r in ctx.results if ctx.value(r, "test_case") == tc and r.status == "completed"]
+    runs = [r for r in ctx.results if ctx.value(r, "test_case") == tc and r.status == "completed"
+            and (r.directory / "frames" / "frames.pvd").exists()]
     indexed = [(r, [f for f in frame_index(r.directory) if f[0] > 0.0]) for r in runs]
     indexed = [(r, frames) for r, frames in indexed if len(frames) >= 2]
     if not indexed:

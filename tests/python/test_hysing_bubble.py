@@ -4,6 +4,8 @@ docs/verification/viscosity.md has the study behind the tolerance: the centroid
 at t = 3 against MooNMD's 1.0818, at R/dx = 8, 12 and 16, both formulations.
 """
 
+import tomllib
+
 import pytest
 
 from studies.runner import Case, run_cases
@@ -44,17 +46,65 @@ def test_bad_test_case_is_rejected_naming_the_key(sph):
     assert proc.stderr.count("\n") == 1 and "test_case" in proc.stderr
 
 
-def test_re_initialising_every_step_lowers_the_peak_rise_velocity(tmp_path):
+@pytest.fixture(scope="module")
+def h2_runs(tmp_path_factory):
+    """Case 1 at R/dx = 8, h = 2 dx: MLS every step and every 20 steps, and every step with twice
+    the sound speed (to t = 1.6: past the peak and the modulation's window)."""
+    base = {"test_case": 1, "resolution": 8, "h_over_dx": 2.0, "output.frame_interval": 0}
+    cases = [Case("hysing_bubble", {**base, "density_reinit_interval": 1}),
+             Case("hysing_bubble", {**base, "density_reinit_interval": 20}),
+             Case("hysing_bubble", {**base, "density_reinit_interval": 1, "sound_speed_heavy": 28.0,
+                                    "t_end": 1.6})]
+    runs = run_cases(cases, tmp_path_factory.mktemp("hysing_h2"), jobs=2, progress=False)
+    for r in runs:
+        assert r.summary["status"] == "completed", r.summary["reason"]
+    return runs
+
+
+def test_re_initialising_every_step_lowers_the_peak_rise_velocity(h2_runs):
     # viscosity.md, "Case 1: the peak and the density re-initialisation": at h = 2 dx the
     # peak's excess over MooNMD's 0.2417 is +4.30% with MLS every 20 steps and +2.41% every
     # step at R/dx = 8, and so at 12 and 16 (+4.34 / +2.06%, +3.93 / +1.92%). The finding is
     # the direction, seen at three resolutions and two CFL numbers; the test asserts it,
     # not the size.
-    cases = [Case("hysing_bubble", {"test_case": 1, "resolution": 8, "h_over_dx": 2.0,
-                                    "density_reinit_interval": n, "output.frame_interval": 0})
-             for n in (1, 20)]
-    every_step, every_20 = run_cases(cases, tmp_path, jobs=2, progress=False)
-    for r in (every_step, every_20):
-        assert r.summary["status"] == "completed", r.summary["reason"]
+    every_step, every_20, _ = h2_runs
     reference = every_step.metrics["reference_rise_velocity_max"]
     assert every_step.metrics["rise_velocity_max"] - reference < every_20.metrics["rise_velocity_max"] - reference
+
+
+# The mode's frequency: the bubble, whose fluid has its own sound speed, fills pi R^2 / (W H) =
+# 9.8% of the column, which bounds the shift of the column's fundamental (a Rayleigh quotient);
+# the spectral peak is read to an eighth of a 1 Hz bin (a 1 s window), 4% at 3.5 Hz.
+MODE_PERIOD_TOLERANCE = 0.098 + 0.04
+# The modulation's rms at twice the sound speed over that at the default: 0.5 if its amplitude
+# goes as the Mach number (an acoustic response), 1 if compressibility does not drive it; the
+# bound is halfway.
+SOUND_SPEED_RMS_RATIO = 0.75
+
+
+def test_the_remaining_peak_excess_is_the_tanks_acoustic_mode(h2_runs):
+    # viscosity.md, "Case 1: the remaining peak is the tank's acoustic mode": u - u_MooNMD
+    # oscillates with the period 2 H / c of the column closed at both ends, its amplitude
+    # falls as c rises, and the peak's excess is its crest: averaged over one period (MooNMD's
+    # series the same way), the peak is within half a percent where the raw one is +2.4%.
+    from studies import viscosity
+
+    every_step, _, twice_c = h2_runs
+    ref = viscosity.moonmd_series(1)
+    found = {}
+    for run, c in ((every_step, 14.0), (twice_c, 28.0)):
+        with open(run.directory / "scene.toml", "rb") as f:
+            assert tomllib.load(f)["sound_speed_heavy"] == pytest.approx(c, rel=1e-3)
+        d = run.diagnostics()
+        period, rms = viscosity.modulation(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
+        assert period == pytest.approx(viscosity.column_period(c), rel=MODE_PERIOD_TOLERANCE)
+        found[c] = (d, rms)
+    assert found[28.0][1] < SOUND_SPEED_RMS_RATIO * found[14.0][1]
+    # The crest: a maximum sampled on a modulation of rms sigma lies up to sqrt(2) sigma above
+    # the flow's own; averaging over the period must remove at least sigma of the excess.
+    d, rms = found[14.0]
+    u_ref_max = float(ref["rise_velocity"].max())
+    raw = float(d["rise_velocity"].max()) / u_ref_max - 1
+    averaged = viscosity.period_mean_peak_error(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"],
+                                                viscosity.column_period(14.0))
+    assert raw - averaged >= rms / u_ref_max

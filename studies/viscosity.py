@@ -335,7 +335,8 @@ def shape_history(ctx: sweep.Context, tc) -> None:
         # Evenly spread over the run when it wrote more frames than there are columns.
         picks = [frames[round(k * (len(frames) - 1) / max(columns - 1, 1))] for k in range(columns)]
         label = (f"{formulation_style(ctx.value(res, 'formulation')).label}, R/dx = "
-                 f"{ctx.value(res, 'resolution')}, h/dx = {ctx.value(res, 'h_over_dx')}")
+                 f"{ctx.value(res, 'resolution')}, h/dx = {ctx.value(res, 'h_over_dx')}\n"
+                 f"ratio {ctx.value(res, 'density_ratio'):g}, mu_2 {ctx.value(res, 'viscosity_light'):g}")
         for ax, (t, path) in zip(row_axes, picks):
             frame = read_frame(path)
             light = frame["phase"] > 0.5

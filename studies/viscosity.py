@@ -130,13 +130,34 @@ TANK_HEIGHT = 2.0
 # Where the modulation is read: after the start's transient, before the late deceleration.
 MODULATION_WINDOW = (0.3, 1.3)
 ACOUSTIC_COLUMNS = ["formulation", "resolution", "h_over_dx", "sound_speed_heavy", "density_reinit_interval",
-                    "column_period", "modulation_period", "modulation_rms", "u_max_error",
+                    "column_period", "column_period_with_bubble", "modulation_period", "modulation_rms",
+                    "u_max_error",
                     "u_max_period_mean_error"]
 
 
 def column_period(sound_speed: float, height: float = TANK_HEIGHT) -> float:
     """The fundamental of a column closed at both ends, 2 H / c: a standing wave of half a wavelength."""
     return 2.0 * height / sound_speed
+
+
+def bubble_period_shift(c_heavy: float, c_light: float, density_ratio: float, radius: float = 0.25,
+                        centre: float = 0.5, width: float = 1.0, height: float = TANK_HEIGHT) -> float:
+    """The relative change of the column's fundamental period by the bubble: the Rayleigh quotient
+    of the closed column's mode (displacement sin(pi y / H)) with the compressibility and the
+    density averaged across the width at each height (the bubble's chord in parallel with the
+    heavy fluid). Case 1 at the default sound speeds: +3.5%."""
+    import numpy as np
+
+    y = np.linspace(0.0, height, 20001)
+    chord = 2.0 * np.sqrt(np.clip(radius**2 - (y - centre) ** 2, 0.0, None))
+    share = chord / width
+    compressibility = (1 - share) / c_heavy**2 + share / (density_ratio * c_light**2)  # x rho_heavy
+    density = (1 - share) + share * density_ratio  # / rho_heavy
+    u = np.sin(np.pi * y / height)
+    du = np.pi / height * np.cos(np.pi * y / height)
+    omega2 = np.trapz(du**2 / compressibility, y) / np.trapz(density * u**2, y)
+    omega2_column = c_heavy**2 * np.trapz(du**2, y) / np.trapz(u**2, y)
+    return float(np.sqrt(omega2_column / omega2) - 1.0)
 
 
 def modulation(t, u, ref_t, ref_u, window=MODULATION_WINDOW) -> tuple[float, float]:
@@ -189,7 +210,10 @@ def acoustic_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
     period = column_period(float(row["sound_speed_heavy"]))
     measured, rms = modulation(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
     u_ref_max = float(ref["rise_velocity"].max())
-    row.update(column_period=round(period, 4), modulation_period=round(measured, 4),
+    shift = bubble_period_shift(float(row["sound_speed_heavy"]), float(ctx.value(res, "sound_speed_light")),
+                                float(ctx.value(res, "density_ratio")))
+    row.update(column_period=round(period, 4), column_period_with_bubble=round(period * (1 + shift), 4),
+               modulation_period=round(measured, 4),
                modulation_rms=round(rms / u_ref_max, 4),
                u_max_error=round(float(d["rise_velocity"].max()) / u_ref_max - 1, 4),
                u_max_period_mean_error=round(period_mean_peak_error(

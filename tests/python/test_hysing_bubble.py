@@ -72,10 +72,11 @@ def test_re_initialising_every_step_lowers_the_peak_rise_velocity(h2_runs):
     assert every_step.metrics["rise_velocity_max"] - reference < every_20.metrics["rise_velocity_max"] - reference
 
 
-# The mode's frequency: the bubble, whose fluid has its own sound speed, fills pi R^2 / (W H) =
-# 9.8% of the column, which bounds the shift of the column's fundamental (a Rayleigh quotient);
-# the spectral peak is read to an eighth of a 1 Hz bin (a 1 s window), 4% at 3.5 Hz.
-MODE_PERIOD_TOLERANCE = 0.098 + 0.04
+# The mode's period against 2 H / c: the bubble shifts it (viscosity.bubble_period_shift, the
+# Rayleigh quotient of the column with the bubble's compressibility and density averaged across
+# the width: +3.5% at both sound speeds here), and the spectrum is read on a grid of an eighth
+# of its 1 Hz bin (a 1 s window), 0.125 T of the period.
+SPECTRUM_GRID_HZ = 1.0 / 8
 # The modulation's rms at twice the sound speed over that at the default: 0.5 if its amplitude
 # goes as the Mach number (an acoustic response), 1 if compressibility does not drive it; the
 # bound is halfway.
@@ -94,10 +95,13 @@ def test_the_remaining_peak_excess_is_the_tanks_acoustic_mode(h2_runs):
     found = {}
     for run, c in ((every_step, 14.0), (twice_c, 28.0)):
         with open(run.directory / "scene.toml", "rb") as f:
-            assert tomllib.load(f)["sound_speed_heavy"] == pytest.approx(c, rel=1e-3)
+            scene = tomllib.load(f)
+        assert scene["sound_speed_heavy"] == pytest.approx(c, rel=1e-3)
         d = run.diagnostics()
         period, rms = viscosity.modulation(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
-        assert period == pytest.approx(viscosity.column_period(c), rel=MODE_PERIOD_TOLERANCE)
+        column = viscosity.column_period(c)
+        shift = viscosity.bubble_period_shift(c, scene["sound_speed_light"], scene["density_ratio"])
+        assert abs(period / column - 1) <= abs(shift) + SPECTRUM_GRID_HZ * column
         found[c] = (d, rms)
     assert found[28.0][1] < SOUND_SPEED_RMS_RATIO * found[14.0][1]
     # The crest: a maximum sampled on a modulation of rms sigma lies up to sqrt(2) sigma above

@@ -131,8 +131,12 @@ TANK_HEIGHT = 2.0
 MODULATION_WINDOW = (0.3, 1.3)
 ACOUSTIC_COLUMNS = ["formulation", "resolution", "h_over_dx", "sound_speed_heavy", "density_reinit_interval",
                     "column_period", "column_period_with_bubble", "modulation_period", "modulation_rms",
-                    "u_max_error",
-                    "u_max_period_mean_error"]
+                    "u_max_error", "u_max_period_mean_error"]
+
+
+def has_frames(res: Result) -> bool:
+    """Whether the run wrote frames (a spec may turn them off: output.frame_interval = 0)."""
+    return (res.directory / "frames" / "frames.pvd").exists()
 
 
 def column_period(sound_speed: float, height: float = TANK_HEIGHT) -> float:
@@ -285,8 +289,8 @@ def hysing(ctx: sweep.Context) -> None:
         for ax, f in zip(axes[0], formulations):
             finest = max(ctx.find(test_case=tc, formulation=f),
                          key=lambda r: ctx.value(r, "resolution"))
-            if not (finest.directory / "frames" / "frames.pvd").exists():
-                ax.set_axis_off()  # a spec without frames (output.frame_interval = 0)
+            if not has_frames(finest):
+                ax.set_axis_off()
                 continue
             t, frame = nearest_frame(finest.directory, 3.0)
             light = frame["phase"] > 0.5
@@ -347,7 +351,7 @@ def shape_history(ctx: sweep.Context, tc) -> None:
     from .plots import formulation_style, plt
 
     runs = [r for r in ctx.results if ctx.value(r, "test_case") == tc and r.status == "completed"
-            and (r.directory / "frames" / "frames.pvd").exists()]
+            and has_frames(r)]
     indexed = [(r, [f for f in frame_index(r.directory) if f[0] > 0.0]) for r in runs]
     indexed = [(r, frames) for r, frames in indexed if len(frames) >= 2]
     if not indexed:

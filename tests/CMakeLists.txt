@@ -20,6 +20,7 @@ add_executable(unit_tests
   unit/test_formulation_terms.cpp
   unit/test_checkpoint.cpp
   unit/test_record_buffer.cpp
+  unit/test_integrators.cpp
 )
 
 

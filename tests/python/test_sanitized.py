@@ -43,6 +43,11 @@ RUNS = {
                                               "--set", "neighbour_list=compact"],
     "dam_break_air_dummy_compact_list": ["--scene", "dam_break", "--set", "resolution=8", "--set", "t_end=0.1",
                                          "--set", "neighbour_list=compact"],
+    # The two-step Verlet's carried state through reorders and re-initialisations (every 20 steps).
+    "dam_break_verlet_leapfrog_fourtakas": ["--scene", "dam_break", "--set", "resolution=8", "--set", "t_end=0.2",
+                                            "--set", "light_phase=none", "--set", "integrator=verlet_leapfrog",
+                                            "--set", "density_diffusion=0.1",
+                                            "--set", "density_diffusion_model=fourtakas"],
     **{f"rising_bubble_{name}": ["--scene", "rising_bubble", "--set", "resolution=4", "--set", "t_end=0.1",
                                  "--set", "density_ratio=0.1", "--set", f"formulation={name}"]
        for name in ("hu_adams", "grenier", "rezavand_riemann")},

@@ -68,6 +68,11 @@ TEST_CASE("a restored solver continues bitwise like the one that wrote the state
       {"rising_bubble", {"resolution=4", "formulation=grenier", "integrator=rk4"}},
       {"rising_bubble", {"resolution=4", "formulation=rezavand_riemann", "density_ratio=0.1"}},
       {"hydrostatic", {"resolution=12", "density_diffusion=0.1", "integrator=predictor_corrector"}},
+      // The two-step Verlet's previous state, through reorders and re-initialisations.
+      {"hydrostatic",
+       {"resolution=12", "integrator=verlet_leapfrog", "density_reinit_interval=7",
+        "xsph_epsilon=0.5"}},
+      {"hydrostatic", {"resolution=12", "integrator=verlet_leapfrog", "density_reinit_interval=0"}},
   };
   for (const Case& c : cases) {
     INFO(c.scene << " " << c.sets.front() << " " << c.sets[1]);

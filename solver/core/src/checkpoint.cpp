@@ -48,6 +48,8 @@ void Solver<D>::write_state(StateWriter& out) const {
   out.value<std::uint64_t>(peak_particles_);
   out.value(crossings_);
   out.value(deepest_crossing_);
+  out.tag("integrator");
+  integrator_->write_state(out);
 }
 
 template <int D>
@@ -95,6 +97,8 @@ Solver<D>::Solver(Case<D> c, StateReader& in) : Solver(std::move(c), SetUpOnly{}
   peak_particles_ = static_cast<std::size_t>(in.value<std::uint64_t>());
   crossings_ = in.value<std::uint64_t>();
   deepest_crossing_ = in.value<double>();
+  in.tag("integrator");
+  integrator_->read_state(in, n);
   rebuild_list_at_built_positions();
 }
 

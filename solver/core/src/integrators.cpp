@@ -146,6 +146,86 @@ class Rk4 final : public Integrator<D> {
   std::vector<double> rho0_, drho_acc_;
 };
 
+// The two-step Verlet of SPHysics and DualSPHysics (Gomez-Gesteira et al. 2012, J. Hydraul.
+// Res. 50, 273; Crespo et al. 2015, Comput. Phys. Commun. 187, 204), every rate from one
+// fused evaluation at y_n:
+//   v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) a_n,   rho_{n+1} = rho_{n-1} + (dt_{n-1} + dt_n) D_n,
+//   x_{n+1} = x_n + dt_n u_n + dt_n^2/2 a_n      (u the transport velocity),
+// and every 40th step (and the first, and after the solver changed the state between steps)
+// the Euler step v_{n+1} = v_n + dt a_n, rho_{n+1} = rho_n + dt D_n, which couples the two
+// interleaved sequences the centred difference leaves apart. 40 is the peers' default. The
+// papers write 2 dt_n for dt_{n-1} + dt_n; the sum is the centred difference where dt varies.
+// Second order between Euler steps, first order overall through them (a 1/40 share).
+template <int D>
+class VerletLeapfrog final : public Integrator<D> {
+ public:
+  static constexpr std::uint64_t euler_interval = 40;
+
+  bool needs_rates_at_start() const override { return true; }
+  void step(Stepping<D>& s, double dt) override {
+    Particles<D>& p = s.particles;
+    const Rates<D>& r = s.rates;
+    const std::size_t n = p.fluid_count;
+    const bool euler = !primed_ || v_previous_.size() != n || steps_ % euler_interval == 0;
+    v_previous_.resize(n);
+    rho_previous_.resize(n);
+    const double span = euler ? dt : previous_dt_ + dt;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec<D> v = p.velocity[i];
+      const Vec<D>& a = r.acceleration[i];
+      p.position[i] += dt * transport(s, i) + (0.5 * dt * dt) * a;
+      p.velocity[i] = (euler ? v : v_previous_[i]) + span * a;
+      v_previous_[i] = v;
+      if (s.integrate_density) {
+        const double rho = p.density[i];
+        p.density[i] = (euler ? rho : rho_previous_[i]) + span * r.density_rate[i];
+        rho_previous_[i] = rho;
+      }
+    }
+    previous_dt_ = dt;
+    primed_ = true;
+    ++steps_;
+  }
+
+  std::size_t bytes() const override {
+    return bytes_of(v_previous_) + bytes_of(rho_previous_);
+  }
+
+  void reorder(const std::uint32_t* permutation, std::size_t n,
+               std::vector<Vec<D>>& scratch) override {
+    if (v_previous_.size() != n) return restart();
+    apply_permutation(permutation, n, v_previous_, scratch);
+    apply_permutation(permutation, n, rho_previous_, scratch);
+  }
+  void restart() override {
+    primed_ = false;
+  }
+  void write_state(StateWriter& out) const override {
+    out.value<std::uint8_t>(primed_);
+    out.value(steps_);
+    out.value(previous_dt_);
+    out.values(v_previous_);
+    out.values(rho_previous_);
+  }
+  void read_state(StateReader& in, std::size_t fluid_count) override {
+    primed_ = in.value<std::uint8_t>() != 0;
+    steps_ = in.value<std::uint64_t>();
+    previous_dt_ = in.value<double>();
+    in.values(v_previous_);
+    in.values(rho_previous_);
+    if (primed_ && (v_previous_.size() != fluid_count || rho_previous_.size() != fluid_count))
+      StateReader::fail("the two-step Verlet's previous state: another particle count");
+  }
+
+ private:
+  std::vector<Vec<D>> v_previous_;
+  std::vector<double> rho_previous_;
+  double previous_dt_ = 0.0;
+  std::uint64_t steps_ = 0;  // steps taken by this scheme: every euler_interval-th is Euler
+  bool primed_ = false;      // y_{n-1} holds the previous step's state
+};
+
 template <class T>
 std::unique_ptr<Integrator<2>> make() {
   return std::make_unique<T>();
@@ -156,11 +236,22 @@ std::unique_ptr<Integrator<2>> make() {
 const std::vector<IntegratorInfo>& integrators() {
   static const std::vector<IntegratorInfo> all = {
       {"verlet",
-       "symplectic Stormer-Verlet in (rho, v) around a drift-kick-drift of the positions; second order",
-       1, "Verlet 1967; as used for SPH by Monaghan 2005, Rep. Prog. Phys. 68, 1703", &make<Verlet<2>>},
-      {"predictor_corrector", "explicit midpoint rule; second order", 2, "Hairer, Norsett & Wanner, Solving ODEs I",
-       &make<PredictorCorrector<2>>},
-      {"rk4", "classical fourth-order Runge-Kutta", 4, "Hairer, Norsett & Wanner, Solving ODEs I", &make<Rk4<2>>},
+       "symplectic Stormer-Verlet in (rho, v) around a drift-kick-drift of the positions; second "
+       "order",
+       1, "Verlet 1967; as used for SPH by Monaghan 2005, Rep. Prog. Phys. 68, 1703",
+       &make<Verlet<2>>},
+      {"predictor_corrector", "explicit midpoint rule; second order", 2,
+       "Hairer, Norsett & Wanner, Solving ODEs I", &make<PredictorCorrector<2>>},
+      {"rk4", "classical fourth-order Runge-Kutta", 4, "Hairer, Norsett & Wanner, Solving ODEs I",
+       &make<Rk4<2>>},
+      {"verlet_leapfrog",
+       "two-step Verlet v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) a_n (rho likewise), an Euler step "
+       "every 40 steps, all rates from one fused pass, as SPHysics and DualSPHysics; first order "
+       "through the Euler steps; with density diffusion, keep cfl at most 0.15",
+       1,
+       "Gomez-Gesteira et al. 2012, J. Hydraul. Res. 50, 273; Crespo et al. 2015, Comput. Phys. "
+       "Commun. 187, 204",
+       &make<VerletLeapfrog<2>>},
   };
   return all;
 }

@@ -250,18 +250,7 @@ void Solver<D>::reinitialise() {
   Particles<D>& p = case_.particles;
   std::copy(reinit_density_.begin(), reinit_density_.end(), p.density.begin());
   rates_fresh_ = false;
-}
-
-// v[k] = v[permutation[k]] for k < n, through one buffer of n vectors shared by every field.
-template <class T, int D>
-static void apply_permutation(const std::uint32_t* permutation, std::size_t n, std::vector<T>& v,
-                              std::vector<Vec<D>>& scratch) {
-  static_assert(std::is_trivially_copyable_v<T> && sizeof(T) <= sizeof(Vec<D>));
-  if (v.size() < n) return;  // a field that is not in use
-  scratch.resize(n);
-  auto* out = reinterpret_cast<std::byte*>(scratch.data());
-  for (std::size_t k = 0; k < n; ++k) std::memcpy(out + k * sizeof(T), &v[permutation[k]], sizeof(T));
-  std::memcpy(v.data(), out, n * sizeof(T));
+  integrator_->restart();
 }
 
 // Sorts the fluid particles by cell (neighbours close in memory), chooses the
@@ -288,6 +277,7 @@ void Solver<D>::rebuild() {
   apply_permutation(perm, n, rates_.acceleration, built_position_);
   apply_permutation(perm, n, rates_.density_rate, built_position_);
   apply_permutation(perm, n, rates_.xsph_velocity, built_position_);
+  integrator_->reorder(perm, n, built_position_);
 
   ghosts_.select(p);
   update_fluid_pressure();
@@ -313,6 +303,7 @@ bool Solver<D>::reflect_through_walls() {
   const WallReflection r =
       sph::reflect_through_walls(p, case_.boundaries, bounds.max_wall_penetration * case_.physics.dx);
   reflections_ += r.reflected;
+  if (r.reflected > 0) integrator_->restart();  // their velocity changed outside the scheme
   if (r.too_deep()) {
     instability_ = Instability{
         time_, steps_,

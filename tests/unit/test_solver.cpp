@@ -196,3 +196,35 @@ TEST_CASE("a particle slightly beyond a mirror wall is reflected; a deep crossin
   CHECK(deep.too_deep());
   CHECK(deep.offender == 2);
 }
+
+TEST_CASE("the start damping multiplies every velocity by exp(-20 dt / T) until T", "[solver]") {
+  // A uniform translation of a periodic lattice at one pressure feels no force (u_ij = 0, the
+  // pressure's lattice sums cancel), so the damping alone changes it: after the steps up to
+  // T the velocity is v0 exp(-20 t / T), t the time reached, and it stays there after T.
+  // Rounding only (a few hundred products, the lattice sums' 1e-16): 1e-12 of v0.
+  for (const std::string integrator : {"verlet", "verlet_leapfrog"}) {
+    INFO(integrator);
+    const int n = 12;
+    Case<2> c = test::periodic_two_phase_box(1.0, 0.0, 1, "colagrossi_landrini", n);
+    const double dx = c.physics.dx;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        c.particles.position[j * n + i] = Vec2{{(i + 0.5) * dx, (j + 0.5) * dx}};
+        c.particles.velocity[j * n + i] = Vec2{{0.3, -0.1}};
+      }
+    c.physics.integrator = integrator;
+    c.physics.start_damping_time = 0.02;
+    Solver<2> s(std::move(c));
+    double damped_to = 0.0;  // the end of the last step that ended at or before T: damped
+    for (int k = 0; k < 400 && s.time() < 0.05; ++k) {
+      REQUIRE(s.step(1e9));
+      if (s.time() <= 0.02) damped_to = s.time();
+    }
+    REQUIRE(damped_to > 0.01);  // several damped steps (dt = cfl h / c = 2.9e-3)
+    const double factor = std::exp(-20.0 * damped_to / 0.02);
+    for (std::size_t k = 0; k < s.particles().fluid_count; ++k) {
+      CHECK(s.particles().velocity[k][0] == Approx(0.3 * factor).margin(1e-12 * 0.3));
+      CHECK(s.particles().velocity[k][1] == Approx(-0.1 * factor).margin(1e-12 * 0.3));
+    }
+  }
+}

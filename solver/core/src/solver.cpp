@@ -296,6 +296,16 @@ void Solver<D>::rebuild() {
 }
 
 template <int D>
+void Solver<D>::damp_velocities(double dt) {
+  const PartTimer timer(profile_[StepPart::Other]);
+  const double factor = std::exp(-dt * 20.0 / case_.physics.start_damping_time);
+  Particles<D>& p = case_.particles;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.fluid_count; ++i) p.velocity[i] = factor * p.velocity[i];
+  integrator_->restart();  // the velocities changed outside the scheme
+}
+
+template <int D>
 bool Solver<D>::reflect_through_walls() {
   const PartTimer timer(profile_[StepPart::Other]);
   Particles<D>& p = case_.particles;
@@ -447,6 +457,7 @@ bool Solver<D>::advance(double dt_max) {
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
+  if (time_ <= cfg.start_damping_time) damp_velocities(dt);
   if (!reflect_through_walls()) return false;
   ++limit_counts_[static_cast<int>(active_limit_)];
 

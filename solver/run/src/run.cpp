@@ -343,6 +343,9 @@ BuiltScene build_validated(const Scene& scene, const ParameterSet& parameters) {
     throw InputError(e.what());
   }
   validate_built(built);
+  // In the scene's time unit, which is known here.
+  if (parameters.has("start_damping"))
+    built.initial.physics.start_damping_time = parameters.real("start_damping") * built.time_unit;
   // The particle count is known now; diagnostics.csv (about 17 bytes a value) is held in memory.
   const Case<2>& c = built.initial;
   const double rows = built.output.t_end / built.output.diagnostics_interval + 2.0;

@@ -148,6 +148,12 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
       configs,
       [](const StabiliserConfiguration& c) { return ParamValue{c.density_reinit_method}; });
   s.real("t_end", d.t_end, "t_star", "end time").above(0.0);
+  s.real("start_damping", 0.0, "t_star",
+         "damp every velocity by exp(-dt/tau) after each step until this time, tau = "
+         "start_damping / 20: the start's transients (the initial state's imbalance in the "
+         "discrete equations) decay before the flow is released; a diagnostic, not a physical "
+         "term; 0 = off")
+      .at_least(0.0);
   s.real("output.diagnostics_interval", d.diagnostics_interval, "t_star",
          "time between rows of diagnostics.csv")
       .above(0.0);

@@ -75,6 +75,10 @@ struct PhysicsConfig {
   double capillary_dt_factor = 0.25;        // dt <= f sqrt(rho_min h^3 / (2 pi sigma))  (Brackbill 1992)
 
   MonitorBounds monitor;
+  // Until this solver time every fluid velocity is damped by exp(-dt / tau) after each step,
+  // tau = start_damping_time / 20: the start's transients decay while the flow hardly moves
+  // (a start from rest towards the discrete balance). 0 = off.
+  double start_damping_time = 0.0;
   double neighbour_skin = 0.2;              // list radius = support + skin * h
   NeighbourStorage neighbour_storage = NeighbourStorage::indices;  // bitwise the same results
 

@@ -115,6 +115,7 @@ class Solver {
   void update_fluid_pressure();  // p_i = EOS of its phase (rho_i)
   void rebuild();          // reorder by cell, choose mirror particles, build the neighbour list
   double max_displacement() const;
+  void damp_velocities(double dt);  // until physics.start_damping_time
   bool reflect_through_walls();
   bool scan_and_limit();
   void reinitialise();

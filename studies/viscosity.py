@@ -73,7 +73,7 @@ def moonmd_series(test_case: int) -> dict:
 DELAY_TIMES = (0.5, 1.0, 1.5, 2.0, 2.5)
 DELAY_WINDOWS = ((0.2, 0.8), (1.3, 2.5))  # the early acceleration, the deceleration after the peak
 DELAY_COLUMNS = ["formulation", "resolution", "sound_speed_heavy", "h_over_dx", "viscous_stress",
-                 "density_reinit_interval",
+                 "density_reinit_interval", "start_damping",
                  *[f"u({t})" for t in DELAY_TIMES], *[f"y_c({t})" for t in DELAY_TIMES],
                  *[f"circularity({t})" for t in DELAY_TIMES],
                  *[f"mean u in [{a}, {b}]" for a, b in DELAY_WINDOWS], "delay",
@@ -99,26 +99,30 @@ def rise_velocity_row(ctx: sweep.Context, res: Result, ref: dict) -> dict:
     import numpy as np
 
     d = res.diagnostics()
-    end = float(d["t"][-1])
+    # A damped start (start_damping) holds the bubble until t0: its times are counted from t0.
+    t0 = float(ctx.value(res, "start_damping") or 0.0)
+    end = float(d["t"][-1]) - t0
     row = {k: ctx.value(res, k) for k in ("formulation", "resolution", "sound_speed_heavy", "h_over_dx",
                                           "viscous_stress", "density_reinit_interval")}
+    row["start_damping"] = t0
 
     def error(key, t, shift=0.0):
-        return round(float(np.interp(t, d["t"], d[key])) / float(np.interp(t - shift, ref["t"], ref[key])) - 1, 4)
+        return round(float(np.interp(t + t0, d["t"], d[key])) / float(np.interp(t - shift, ref["t"], ref[key])) - 1,
+                     4)
 
-    for t in (t for t in DELAY_TIMES if t <= end):
+    for t in (t for t in DELAY_TIMES if t <= end + 1e-9):
         row[f"u({t})"] = error("rise_velocity", t)
         row[f"y_c({t})"] = error("y_centroid", t)
-        row[f"circularity({t})"] = round(float(np.interp(t, d["t"], d["circularity"])), 4)
+        row[f"circularity({t})"] = round(float(np.interp(t + t0, d["t"], d["circularity"])), 4)
     if end < 2.8:  # a shortened run: no window or delay it does not cover
         return row
-    tau = best_delay(d["t"], d["rise_velocity"], ref["t"], ref["rise_velocity"])
+    tau = best_delay(d["t"] - t0, d["rise_velocity"], ref["t"], ref["rise_velocity"])
     row["delay"] = round(tau, 3)
     for a, b in DELAY_WINDOWS:
         # The mean relative error over a window: the box's acoustic modulation (+-3% of u in case 1)
         # averages out of it, where it decides a pointwise value.
         times = np.linspace(a, b, 400)
-        ours = np.interp(times, d["t"], d["rise_velocity"])
+        ours = np.interp(times + t0, d["t"], d["rise_velocity"])
         row[f"mean u in [{a}, {b}]"] = round(float(np.mean(ours / np.interp(times, ref["t"], ref["rise_velocity"]) - 1)), 4)
     for t in DELAY_TIMES:
         row[f"u({t}) delayed"] = error("rise_velocity", t, tau)
@@ -365,6 +369,8 @@ def shape_history(ctx: sweep.Context, tc) -> None:
         label = (f"{formulation_style(ctx.value(res, 'formulation')).label}, R/dx = "
                  f"{ctx.value(res, 'resolution')}, h/dx = {ctx.value(res, 'h_over_dx')}\n"
                  f"ratio {ctx.value(res, 'density_ratio'):g}, mu_2 {ctx.value(res, 'viscosity_light'):g}")
+        if ctx.value(res, "start_damping"):
+            label += f"\ndamped start to t = {ctx.value(res, 'start_damping'):g}"
         for ax, (t, path) in zip(row_axes, picks):
             frame = read_frame(path)
             light = frame["phase"] > 0.5

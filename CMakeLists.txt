@@ -29,6 +29,12 @@ target_compile_options(sph_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # IEEE semantics stay (the stability monitor tests for NaN); only errno for
 # sqrt/pow is dropped, which lets sqrt inline without a branch.
 target_compile_options(sph_warnings INTERFACE -fno-math-errno)
+# Nothing here traps on a floating-point exception, so the compiler may evaluate both sides
+# of a conditional (the kernel's max(0, 1 - q/2), a phase's select): without it GCC cannot
+# if-convert the pair loops on a machine without masked vector operations (AVX2), and they
+# ran scalar there (docs/performance.md, "The pair loop was scalar on AVX2"). Results change
+# only in the order the vector lanes sum; NaN and infinity propagate as before.
+target_compile_options(sph_warnings INTERFACE -fno-trapping-math)
 if(SPH_NATIVE AND NOT SPH_SANITIZE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()

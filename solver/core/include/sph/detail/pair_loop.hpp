@@ -244,8 +244,9 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
       const Source s = source(entry & NeighbourList<D>::index_mask);
       double d0 = x0 - s.x[0], d1 = x1 - s.x[1];
       if constexpr (Periodic) {
-        d0 -= shifts[entry >> NeighbourList<D>::index_bits][0];
-        d1 -= shifts[entry >> NeighbourList<D>::index_bits][1];
+        const int code = static_cast<int>(entry >> NeighbourList<D>::index_bits);
+        d0 -= shifts[code][0];
+        d1 -= shifts[code][1];
       }
       const double same_phase = s.phase == phase_i;
       const double FV = same_phase * kernel.gradient_factor(std::sqrt(d0 * d0 + d1 * d1)) * s.volume;
@@ -343,6 +344,9 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
   if constexpr (computed_gradient)
     density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(), shifts);
+  // Read through a pointer, as the pre-pass does: GCC vectorises that gather, not one from
+  // the array itself as the parallel region shares it.
+  const double (*const shift_of)[D] = shifts;
   const G* own = gathered.data();
   const std::size_t fluid = p.fluid_count;
   const double support2 = state.kernel_.support2();
@@ -401,9 +405,11 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
       const Source s = source(entry & NeighbourList<D>::index_mask);
       double d[3] = {0.0, 0.0, 0.0}, uij[3] = {0.0, 0.0, 0.0};  // x_ij, u_ij
       double r2 = 0.0, ud = 0.0;
+      // A signed index: GCC gathers with 32-bit signed (or 64-bit) indices, not unsigned ones.
+      [[maybe_unused]] const int code = static_cast<int>(entry >> NeighbourList<D>::index_bits);
       for (int a = 0; a < D; ++a) {
         d[a] = ti.x[a] - s.x[a];
-        if constexpr (Periodic) d[a] -= shifts[entry >> NeighbourList<D>::index_bits][a];
+        if constexpr (Periodic) d[a] -= shift_of[code][a];
         uij[a] = ti.u[a] - s.u[a];
         r2 += d[a] * d[a];
         ud += uij[a] * d[a];

@@ -346,7 +346,7 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
     density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(), shifts);
   // Read through a pointer, as the pre-pass does: GCC vectorises that gather, not one from
   // the array itself as the parallel region shares it.
-  const double (*const shift_of)[D] = shifts;
+  const double(*const shift_of)[D] = shifts;
   const G* own = gathered.data();
   const std::size_t fluid = p.fluid_count;
   const double support2 = state.kernel_.support2();

@@ -181,20 +181,50 @@ struct LoopState {
   RecordBuffer sources_;
 };
 
-// sigma_i = sum_j W_ij over the whole list of i (self included).
+// The periodic image shifts in plain doubles, read through a pointer by the vectorised loops:
+// GCC gathers from that, not from an array the parallel region shares.
+template <int D>
+struct ShiftTable {
+  explicit ShiftTable(const NeighbourList<D>& list) {
+    for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
+      for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
+  }
+  double shifts[NeighbourList<D>::max_shifts][D];
+};
+
+// sigma_i = sum_j W_ij over the whole list of i (self included), one SIMD lane per neighbour
+// as in the pair loop (a scalar loop here cost more than both parts of a step together).
 template <int D, class Kernel, class F, bool Periodic>
 void number_density_pass(const LoopState<D, Kernel, F>& state, const NeighbourContext<D>& context,
                          std::vector<double>& sigma) {
   const Particles<D>& p = context.particles;
   const NeighbourList<D>& list = context.neighbours;
   sigma.resize(p.size());
+  const ShiftTable<D> table(list);
+  const double(*const shift_of)[D] = table.shifts;
+  const Vec<D>* x = p.position.data();
+  const auto& kernel = state.kernel_;
   auto neighbours_of = list.reader();
 #pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
+    double xi[D];
+    for (int a = 0; a < D; ++a) xi[a] = x[i][a];
     double s = 0.0;
-    for (const std::uint32_t entry : neighbours_of(i)) {
-      const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
-      s += state.kernel_.value(std::sqrt(norm2(d)));  // 0 beyond the support
+    const std::span<const std::uint32_t> neighbours = neighbours_of(i);
+    const std::uint32_t* entries = neighbours.data();
+    const std::uint32_t last = static_cast<std::uint32_t>(neighbours.size());
+#pragma omp simd reduction(+ : s)
+    for (std::uint32_t e = 0; e < last; ++e) {
+      const std::uint32_t entry = entries[e];
+      const std::uint32_t j = entry & NeighbourList<D>::index_mask;
+      [[maybe_unused]] const int code = static_cast<int>(entry >> NeighbourList<D>::index_bits);
+      double r2 = 0.0;
+      for (int a = 0; a < D; ++a) {
+        double d = xi[a] - x[j][a];
+        if constexpr (Periodic) d -= shift_of[code][a];
+        r2 += d * d;
+      }
+      s += kernel.value(std::sqrt(r2));  // 0 beyond the support
     }
     sigma[i] = s;
   }
@@ -338,15 +368,11 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   out.resize(p.fluid_count, keep_xsph);
 
   const NeighbourList<D>& list = context.neighbours;
-  // A local copy in plain doubles, gathered by the vectorised loop.
-  double shifts[NeighbourList<D>::max_shifts][D];
-  for (int c = 0; c < NeighbourList<D>::max_shifts; ++c)
-    for (int a = 0; a < D; ++a) shifts[c][a] = list.shifts()[c][a];
+  const ShiftTable<D> table(list);
   if constexpr (computed_gradient)
-    density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(), shifts);
-  // Read through a pointer, as the pre-pass does: GCC vectorises that gather, not one from
-  // the array itself as the parallel region shares it.
-  const double(*const shift_of)[D] = shifts;
+    density_gradient_pass<D, Kernel, F, Periodic>(state, context, source, gathered.data(),
+                                                  table.shifts);
+  const double(*const shift_of)[D] = table.shifts;
   const G* own = gathered.data();
   const std::size_t fluid = p.fluid_count;
   const double support2 = state.kernel_.support2();
@@ -488,18 +514,41 @@ void light_phase_shift_pass(LoopState<D, Kernel, F>& state, const NeighbourConte
     if (state.eos_[k].rho0() < state.heaviest_)
       factor[k] = dt * dt * 10.0 * state.eos_[k].rho0() * speed2[k];
   shift.assign(p.fluid_count, Vec<D>{});
+  static_assert(D == 2, "the light phase's shift pass is written for 2D");
+  const ShiftTable<D> table(list);
+  const double(*const shift_of)[D] = table.shifts;
+  const Vec<D>* x = p.position.data();
+  const double* m = p.mass.data();
+  const double* rho = p.density.data();
+  const auto& kernel = state.kernel_;
   auto neighbours_of = list.reader();
 #pragma omp parallel for schedule(static, 256) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     const double f = factor[p.phase[i]];
     if (f == 0.0) continue;
-    Vec<D> sum{};
-    for (const std::uint32_t entry : neighbours_of(i)) {
-      const std::uint32_t j = NeighbourList<D>::index(entry);
-      const Vec<D> d = separation<D, Periodic>(p, list, i, entry);
-      sum += (state.kernel_.gradient_factor(std::sqrt(norm2(d))) * p.mass[j] / p.density[j]) * d;
+    const double x0 = x[i][0], x1 = x[i][1];
+    double s0 = 0.0, s1 = 0.0;
+    const std::span<const std::uint32_t> neighbours = neighbours_of(i);
+    const std::uint32_t* entries = neighbours.data();
+    const std::uint32_t last = static_cast<std::uint32_t>(neighbours.size());
+#pragma omp simd reduction(+ : s0, s1)
+    for (std::uint32_t e = 0; e < last; ++e) {
+      const std::uint32_t entry = entries[e];
+      const std::uint32_t j = entry & NeighbourList<D>::index_mask;
+      [[maybe_unused]] const int code = static_cast<int>(entry >> NeighbourList<D>::index_bits);
+      double d0 = x0 - x[j][0], d1 = x1 - x[j][1];
+      if constexpr (Periodic) {
+        d0 -= shift_of[code][0];
+        d1 -= shift_of[code][1];
+      }
+      const double c = kernel.gradient_factor(std::sqrt(d0 * d0 + d1 * d1)) * m[j] / rho[j];
+      s0 += c * d0;
+      s1 += c * d1;
     }
-    shift[i] = (-f / p.density[i]) * sum;
+    Vec<D> sum;
+    sum[0] = s0;
+    sum[1] = s1;
+    shift[i] = (-f / rho[i]) * sum;
   }
 }
 

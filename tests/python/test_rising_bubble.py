@@ -23,7 +23,10 @@ the runs behind the numbers in the comments):
    still blows up (a light particle beyond Mach 1 of its own phase), so the verdict
    is the flow's, not the bound's. With the stabilisers that the paper does not use
    (configuration = stabilised) Monaghan's run gets past t* = 1: they change the
-   verdict (docs/verification/ablation.md).
+   verdict (docs/verification/ablation.md). So does the time step, which the paper
+   does not state: with CFL 0.1 instead of the scene's 0.25 Monaghan's run also gets
+   past t* = 1 (seven times the t* = 0.14 at which it fails with 0.25), the explicit
+   step's stability limit on eq. 8's interface force (docs/verification/rising_bubble.md).
 3. ratio 0.001: the new formulation "can be arbitrarily prolonged in time": it
    completes to t* = 6.325 (Fig. 4's last time), the bubble rises (its centroid by
    more than one radius: it starts 3R below the interface and buoyancy is the only
@@ -58,6 +61,7 @@ CASES = {
     ("monaghan", 0.1, "no density bound"): case("monaghan", 0.1, t_end=1.0,
                                                 **{"monitor.max_density_deviation": "inf"}),
     ("monaghan", 0.1, "stabilised"): case("monaghan", 0.1, t_end=1.0, configuration="stabilised"),
+    ("monaghan", 0.1, "cfl 0.1"): case("monaghan", 0.1, t_end=1.0, cfl=0.1),
     ("colagrossi_landrini", 0.1): case("colagrossi_landrini", 0.1, t_end=1.0),
     ("colagrossi_landrini", 0.001): case("colagrossi_landrini", 0.001),
 }
@@ -116,6 +120,8 @@ def test_ratio_0_1_monaghan_fails_and_colagrossi_landrini_runs_on(runs):
     assert cl.summary["status"] == "completed", cl.summary["reason"]
     stabilised = runs[("monaghan", 0.1, "stabilised")]
     assert stabilised.summary["status"] == "completed", stabilised.summary["reason"]
+    smaller_step = runs[("monaghan", 0.1, "cfl 0.1")]
+    assert smaller_step.summary["status"] == "completed", smaller_step.summary["reason"]
 
 
 def test_ratio_0_001_colagrossi_landrini_completes_and_the_bubble_rises(runs):

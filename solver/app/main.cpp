@@ -22,6 +22,7 @@
 #include "sph/integrators/integrator.hpp"
 #include "sph/output.hpp"
 #include "sph/run.hpp"
+#include "sph/schedule.hpp"
 #include "sph/verification/verification.hpp"
 
 namespace {
@@ -133,6 +134,7 @@ int main(int argc, char** argv) {
   // temporaries, which stay resident: 24 bytes a particle of the dam break at 160k
   // (docs/performance.md, "The heap's share").
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  sph::use_default_loop_schedule();
   CLI::App app{"sph2phase: two-phase SPH, formulations compared on one harness"};
   app.require_subcommand(1);
 

@@ -260,7 +260,7 @@ void density_gradient_pass(LoopState<D, Kernel, F>& state, const NeighbourContex
   };
   const auto& kernel = state.kernel_;
   auto neighbours_of = list.reader();
-#pragma omp parallel for schedule(dynamic, 64) firstprivate(neighbours_of)
+#pragma omp parallel for schedule(runtime) firstprivate(neighbours_of)  // sph/schedule.hpp
   for (std::size_t i = 0; i < p.fluid_count; ++i) {
     const double phase_i = gathered[i].phase, rho_i = p.density[i];
     const double x0 = p.position[i][0], x1 = p.position[i][1];
@@ -386,10 +386,9 @@ void pair_loop(LoopState<D, Kernel, F>& state, const NeighbourContext<D>& contex
   std::uint64_t pairs = 0;
 
   auto neighbours_of = list.reader();
-  // Chunks handed out as threads free up: a fixed deal lost 10-15% on two threads of this
-  // VM, whose cores do not run at the same pace (docs/performance.md). Each particle's sum
-  // is still one thread's, in the list's order: the result does not depend on the deal.
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : pairs) firstprivate(neighbours_of)
+  // The deal is the run's (sph/schedule.hpp: static unless OMP_SCHEDULE says otherwise).
+  // Each particle's sum is one thread's, in the list's order: no result depends on it.
+#pragma omp parallel for schedule(runtime) reduction(+ : pairs) firstprivate(neighbours_of)
   for (std::size_t i = 0; i < fluid; ++i) {
     Target ti;
     for (int a = 0; a < D; ++a) {

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import hashlib
 import json
 import math
 import os
@@ -20,7 +21,7 @@ import tomllib
 from pathlib import Path
 
 from .errors import InputError
-from .runner import DEFAULT_CHECKPOINT_INTERVAL, check_scheduler
+from .runner import DEFAULT_CHECKPOINT_INTERVAL, check_scheduler, sph_executable
 from .scenes import formulation_names, missing_scene_message, scene_info
 from .specs import load_spec, spec_names
 from .tables import write_atomically
@@ -182,9 +183,18 @@ def source_revision() -> str:
         return "unknown"
 
 
+def executable_digest() -> str:
+    """SHA-256 of the `sph` the study ran (SPH_EXE or the build's): the source revision names
+    the studies' tree, which need not be the code the binary was built from."""
+    try:
+        return hashlib.sha256(Path(sph_executable()).read_bytes()).hexdigest()
+    except (OSError, SystemExit):
+        return "unknown"
+
+
 def write_manifest(out_dir: Path, manifest: dict) -> None:
     manifest = {**manifest, "created": _dt.datetime.now().isoformat(timespec="seconds"),
-                "revision": source_revision()}
+                "revision": source_revision(), "executable_sha256": executable_digest()}
     write_atomically(Path(out_dir) / "study.json", json.dumps(manifest, indent=2, default=str) + "\n")
 
 

@@ -74,7 +74,9 @@ def section(folder: Path, manifest: dict, figures_dir: Path, report_dir: Path,
         return "\n".join(lines)
     facts = [f"scene `{manifest.get('scene')}`", f"spec `{manifest.get('spec_source')}`",
              f"{manifest.get('cases', '?')} cases", f"results `{relative(folder)}` "
-             f"({manifest.get('created', '?')}, source revision {manifest.get('revision', '?')})"]
+             f"({manifest.get('created', '?')}, source revision {manifest.get('revision', '?')}"
+             + (f", `sph` SHA-256 {manifest['executable_sha256'][:12]}"
+                if manifest.get("executable_sha256", "unknown") != "unknown" else "") + ")"]
     if manifest.get("runs"):
         facts.append(f"runs from `{manifest['runs']}`")
     if manifest.get("sets"):

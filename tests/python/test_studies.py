@@ -5,6 +5,7 @@ so the whole file takes seconds.
 """
 
 import csv
+import hashlib
 import json
 import os
 import signal
@@ -236,6 +237,8 @@ def test_small_studies_end_to_end(sph, studies, tmp_path):
         assert f"resolution = {row['resolution']}" in text and "artificial_viscosity_alpha = 0.05" in text
     manifest = json.loads((folder / "study.json").read_text())
     assert manifest["status"] == "done" and "--set artificial_viscosity_alpha=0.05" in manifest["command"]
+    # The binary that ran is named by its digest (the revision names the studies' tree only).
+    assert manifest["executable_sha256"] == hashlib.sha256(Path(os.environ["SPH_EXE"]).read_bytes()).hexdigest()
 
     wp = studies("work-precision", "--spec", spec, "--from", results / "convergence",
                  "--out", results / "work-precision", "--set", "artificial_viscosity_alpha=0.05")

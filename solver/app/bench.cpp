@@ -54,7 +54,11 @@ nlohmann::json measure(int particles, int threads, const BenchOptions& o) {
   const Scene* scene = nullptr;
   const ParameterSet p = bench_case(particles, o, scene);
   omp_set_num_threads(threads);
+  // The program's code is made resident first: a step first touches ~1.5 MB of it, which
+  // is the program's, shared and not per particle, and would otherwise count as the case's.
+  const double code = make_program_resident();
   const double rss_before = peak_resident_bytes();
+  const double file_before = resident_file_bytes();
   BuiltScene built = build_validated(*scene, p);
   Solver<2> solver(std::move(built.initial));
   for (int k = 0; k < 5; ++k) solver.step(1e30);  // warm-up
@@ -87,6 +91,8 @@ nlohmann::json measure(int particles, int threads, const BenchOptions& o) {
       {"pairs_per_second", pairs / wall},
       {"neighbours", pairs / (evals * n)},
       {"peak_bytes_per_particle", (peak_resident_bytes() - rss_before) / n},
+      {"program_resident_bytes", code},
+      {"file_backed_growth_bytes", resident_file_bytes() - file_before},
       {"unstable", solver.instability().has_value()},
   };
   nlohmann::json parts = nlohmann::json::object();

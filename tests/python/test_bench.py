@@ -44,6 +44,16 @@ def test_memory_by_owner_is_reported(document):
         assert owners["particles"] >= 56 and owners["neighbour list"] >= 4 * m["neighbours"]
 
 
+def test_the_peak_counts_the_case_not_the_program_code(document):
+    for m in document["measurements"]:
+        # Made resident before the baseline: the program and its libraries, well over the
+        # ~1.5 MB of code a step touches first.
+        assert m["program_resident_bytes"] > 2**21
+        # So the file-backed pages barely grow during the measurement: without that, the
+        # first steps add ~1.5 MB of code pages to the peak; a few data-file pages may come.
+        assert 0 <= m["file_backed_growth_bytes"] < 2**18
+
+
 def test_the_text_table_shows_the_profile(sph):
     out = sph("bench", "--particles", 1000, "--threads", 1, "--steps", 2, "--repeats", 1,
               "--profile").stdout

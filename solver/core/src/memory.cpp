@@ -1,6 +1,7 @@
 #include "sph/memory.hpp"
 
 #include <fmt/format.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -99,6 +101,33 @@ static double proc_kib_as_bytes(const char* path, std::string_view key) {
 }
 
 double peak_resident_bytes() { return proc_kib_as_bytes("/proc/self/status", "VmHWM:"); }
+
+double resident_file_bytes() {
+  return proc_kib_as_bytes("/proc/self/status", "RssFile:");
+}
+
+double make_program_resident() {
+  const double before = resident_file_bytes();
+  std::ifstream maps("/proc/self/maps");
+  if (!maps || before < 0.0) return -1.0;
+  std::string line;
+  while (std::getline(maps, line)) {
+    // "begin-end perms offset dev inode path": a file's mapping has an inode and a path.
+    std::istringstream fields(line);
+    std::string range, perms, offset, device, path;
+    unsigned long inode = 0;
+    if (!(fields >> range >> perms >> offset >> device >> inode >> path)) continue;
+    if (inode == 0 || perms.size() < 2 || perms[0] != 'r' || perms[1] == 'w' || path[0] != '/')
+      continue;
+    const auto dash = range.find('-');
+    const std::uintptr_t begin = std::stoul(range.substr(0, dash), nullptr, 16);
+    const std::uintptr_t end = std::stoul(range.substr(dash + 1), nullptr, 16);
+    // Populates the page tables without reading past a file's end (which would fault);
+    // a kernel without it leaves the mapping as it is.
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_READ);
+  }
+  return resident_file_bytes() - before;
+}
 
 double machine_memory_bytes() {
   const double total = proc_kib_as_bytes("/proc/meminfo", "MemTotal:");

@@ -27,7 +27,7 @@ SCENES = {
                     "walls=free_slip"],
     "square_drop": ["resolution=4", "t_end=0.15", "surface_tension=1", "formulation=monaghan"],
     "hysing_bubble": ["resolution=4", "t_end=0.15"],
-    "dam_break": ["resolution=8", "t_end=0.3"],  # dummy walls and air: its defaults
+    "dam_break": ["resolution=8", "t_end=0.3", "wall_model=dummy"],  # dummy walls and air
     "poiseuille": ["resolution=14", "t_end=0.03", "density_ratio=0.5"],  # no-slip dummy walls, periodic x
 }
 # Every formulation, with the per-particle state it adds (number densities, summed

@@ -42,6 +42,7 @@ RUNS = {
                                               "--set", "t_end=0.1", "--set", "side_walls=periodic",
                                               "--set", "neighbour_list=compact"],
     "dam_break_air_dummy_compact_list": ["--scene", "dam_break", "--set", "resolution=8", "--set", "t_end=0.1",
+                                         "--set", "wall_model=dummy",
                                          "--set", "neighbour_list=compact"],
     # The two-step Verlet's carried state through reorders and re-initialisations (every 20 steps).
     "dam_break_verlet_leapfrog_fourtakas": ["--scene", "dam_break", "--set", "resolution=8", "--set", "t_end=0.2",

@@ -49,8 +49,10 @@ CASES = {
                         "density_diffusion": 0.1}),
     "rising_bubble_rezavand": ("rising_bubble", {"resolution": 6, "t_end": 0.3, "formulation": "rezavand_riemann"}),
     "dam_break_dry_dummy_diffusion": (
-        "dam_break", {"resolution": 16, "t_end": 0.6, "light_phase": "none", "density_diffusion": 0.1}),
-    "dam_break_air_no_slip": ("dam_break", {"resolution": 10, "t_end": 0.3, "walls": "no_slip"}),
+        "dam_break", {"resolution": 16, "t_end": 0.6, "light_phase": "none", "density_diffusion": 0.1,
+                      "wall_model": "dummy"}),
+    "dam_break_air_no_slip": ("dam_break", {"resolution": 10, "t_end": 0.3, "walls": "no_slip",
+                                            "wall_model": "dummy"}),
 }
 
 

@@ -292,7 +292,15 @@ class DamBreak final : public Scene {
                  [](const ParameterSet& p) -> ParamValue {
                    return p.string("light_phase") == "none" ? 0.0 : -std::numeric_limits<double>::infinity();
                  });
-    declare_wall_model(s, "dummy");
+    // Mirror walls for the tank alone: it is a box, where they are exact, and dummy walls
+    // alone let the front sink into the floor and the jet through the right wall at H/dx = 20
+    // and 40 (docs/verification/dam_break.md, "Dummy walls alone").
+    declare_wall_model(
+        s, "mirror for the tank alone, dummy with an obstacle or an open wall (which need it)",
+        [](const ParameterSet& p) -> ParamValue {
+          const bool polygons = !p.reals("obstacle").empty() || !p.reals("open_wall").empty();
+          return std::string(polygons ? "dummy" : "mirror");
+        });
     return s;
   }
 
@@ -377,6 +385,9 @@ class DamBreak final : public Scene {
     });
     if (c.particles.fluid_count == 0) throw InputError("obstacle: no room is left for the water");
     if (dummy) {
+      // The dummy particles are the tank's walls: its box sides must not mirror the fluid
+      // too (until 2026-12-24 they did, and the fluid near the floor and the walls saw both).
+      for (auto& axis : c.boundaries.side) axis = {SideKind::Open, SideKind::Open};
       build_dummy_walls(geometry, c);
       set_divergence_velocity(p, c);
     } else {

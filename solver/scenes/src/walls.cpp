@@ -22,19 +22,37 @@ WallSlip slip_of(SideKind k) {
 
 }  // namespace
 
-void declare_wall_model(ParameterSchema& s, const std::string& default_model,
-                        const std::string& default_divergence) {
-  s.choice(
+namespace {
+
+ParamSpec& declare_wall_model_only(ParameterSchema& s, const std::string& default_model) {
+  return s.choice(
       "wall_model", default_model, {"mirror", "dummy"},
       "mirror: mirror particles (exact at flat walls and symmetry planes; at a no-slip wall the "
       "momentum pass sees the image velocity -u, the continuity pass the free-slip one); dummy: "
       "fixed wall "
       "particles with the fluid's pressure extrapolated per phase (Adami et al. 2012), for any "
       "polygon and contact lines");
+}
+
+void declare_divergence_velocity(ParameterSchema& s, const std::string& default_divergence) {
   s.choice("wall_divergence_velocity", default_divergence, {"reflected", "wall"},
            "dummy walls only: the wall velocity the continuity equation and XSPH see; reflected: "
            "the fluid's, extrapolated, with its normal part reflected (best at rest); wall: the "
            "wall's own (keeps particles off a wall the flow shears along); docs/theory.md");
+}
+
+}  // namespace
+
+void declare_wall_model(ParameterSchema& s, const std::string& default_model,
+                        const std::string& default_divergence) {
+  declare_wall_model_only(s, default_model);
+  declare_divergence_velocity(s, default_divergence);
+}
+
+void declare_wall_model(ParameterSchema& s, std::string rule,
+                        std::function<ParamValue(const ParameterSet&)> default_model) {
+  declare_wall_model_only(s, "mirror").derived(std::move(rule), std::move(default_model));
+  declare_divergence_velocity(s, "reflected");
 }
 
 void set_divergence_velocity(const ParameterSet& p, Case<2>& c) {

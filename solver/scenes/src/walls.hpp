@@ -3,6 +3,7 @@
 // of a polygon geometry (sph/wall_geometry.hpp, sph/dummy_walls.hpp).
 
 #include <array>
+#include <functional>
 #include <string>
 
 #include "sph/case.hpp"
@@ -15,6 +16,9 @@ namespace sph::scenes {
 // wall_divergence_velocity: what the continuity pass sees at a dummy wall (sph/dummy_walls.hpp).
 void declare_wall_model(ParameterSchema& schema, const std::string& default_model = "mirror",
                         const std::string& default_divergence = "reflected");
+// The same with wall_model's default derived from earlier parameters (`rule` for `sph list`).
+void declare_wall_model(ParameterSchema& schema, std::string rule,
+                        std::function<ParamValue(const ParameterSet&)> default_model);
 // c.walls.divergence_velocity from wall_divergence_velocity (apply_wall_model calls it).
 void set_divergence_velocity(const ParameterSet& p, Case<2>& c);
 bool dummy_walls(const ParameterSet& p);

@@ -124,7 +124,7 @@ def test_dam_break_front_below_the_shallow_water_bound(front_run):
         assert front_run[f"front_t{t_star}"] / 0.5 <= 1 + 2 * (2 * t_star)
 
 
-@pytest.mark.xfail(strict=True, reason="finding: the SPH front leads Martin & Moyce's fronts by 5-12% "
+@pytest.mark.xfail(strict=True, reason="finding: the SPH front leads Martin & Moyce's fronts by 10-15% "
                    "(H/dx = 20-80, docs/verification/dam_break.md), as Koshizuka & Oka's MPS front does")
 def test_dam_break_front_within_the_experiments(front_run):
     # Tolerance: the spread of the two Martin & Moyce experiments (a = 1.125, 2.25 in) at T.

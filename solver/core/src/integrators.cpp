@@ -247,7 +247,7 @@ const std::vector<IntegratorInfo>& integrators() {
       {"verlet_leapfrog",
        "two-step Verlet v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) a_n (rho likewise), an Euler step "
        "every 40 steps, all rates from one fused pass, as SPHysics and DualSPHysics; first order "
-       "through the Euler steps; with density diffusion, keep cfl at most 0.15",
+       "through the Euler steps; with density diffusion, keep cfl at most 0.2",
        1,
        "Gomez-Gesteira et al. 2012, J. Hydraul. Res. 50, 273; Crespo et al. 2015, Comput. Phys. "
        "Commun. 187, 204",

@@ -40,8 +40,16 @@ def test_memory_by_owner_is_reported(document):
     for m in document["measurements"]:
         owners = {u["owner"]: u["bytes_per_particle"] for u in m["memory"]}
         # A particle holds at least position, velocity, density, pressure, mass (56 bytes) and
-        # one 4-byte list entry per neighbour.
-        assert owners["particles"] >= 56 and owners["neighbour list"] >= 4 * m["neighbours"]
+        # one list entry per neighbour: a byte in the default (compact) list.
+        assert owners["particles"] >= 56 and owners["neighbour list"] >= m["neighbours"]
+
+
+def test_the_index_list_takes_four_bytes_an_entry(sph):
+    proc = sph("bench", "--particles", 2000, "--threads", 1, "--steps", 2, "--repeats", 1,
+               "--json", "--memory", "--set", "neighbour_list=indices")
+    for m in json.loads(proc.stdout)["measurements"]:
+        owners = {u["owner"]: u["bytes_per_particle"] for u in m["memory"]}
+        assert owners["neighbour list"] >= 4 * m["neighbours"]
 
 
 def test_the_peak_counts_the_case_not_the_program_code(document):

@@ -94,10 +94,11 @@ void declare_numerics(ParameterSchema& s, const NumericsDefaults& d) {
                                    i.evaluations_per_step, i.evaluations_per_step > 1 ? "s" : "");
   integrator_help.pop_back();
   s.choice("integrator", "verlet", integrator_names(), integrator_help);
-  s.choice("neighbour_list", "indices", {"indices", "compact"},
+  s.choice("neighbour_list", "compact", {"indices", "compact"},
            "neighbour-list storage, the same neighbours in the same order (results bitwise "
-           "equal): indices (4 bytes an entry, fastest) or compact (1 byte an entry, about 100 "
-           "bytes a particle less, about a sixth slower: docs/performance.md)");
+           "equal): compact (1 byte an entry: 74-104 bytes a particle less than indices, within "
+           "250 bytes a particle) or indices (4 bytes an entry: 5% faster on the dam break, 15% "
+           "on the hydrostatic column: docs/performance.md)");
   s.real("cfl", d.cfl, "-", "acoustic Courant number: dt <= cfl h / max(c + |u|)")
       .above(0.0)
       .at_most(2.0);

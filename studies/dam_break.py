@@ -29,9 +29,9 @@ SENSORS = [("p_buchner_1", "dambreak_buchner_2002_pressure_P1.csv", "Buchner 200
 IMPACT_COLUMNS = ["light_phase", "resolution", "status", "t_star_reached", "particles", "steps",
                   "t_front_reaches_right_wall", "front_t1", "front_t2",
                   *[c for s, _, _ in SENSORS for c in (f"{s}_max", f"t_{s}_max")],
-                  "force_right_max", "t_force_right_max", "wall_crossings", "wall_seconds"]
+                  "force_right_max", "t_force_right_max", "wall_reflections", "wall_crossings", "wall_seconds"]
 FRONT_COLUMNS = ["resolution", "status", "particles", "front_t1", "front_t2", "Z_at_T2", "Z_at_T4",
-                 "wall_crossings", "wall_seconds"]
+                 "wall_reflections", "wall_crossings", "wall_seconds"]
 MARTIN_MOYCE = [("dambreak_martin_moyce_1952_a1.125in.csv", "a = 1.125 in", "o"),
                 ("dambreak_martin_moyce_1952_a2.25in.csv", "a = 2.25 in", "s")]
 

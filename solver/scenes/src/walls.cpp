@@ -20,10 +20,6 @@ WallSlip slip_of(SideKind k) {
   return k == SideKind::NoSlip ? WallSlip::NoSlip : WallSlip::FreeSlip;
 }
 
-}  // namespace
-
-namespace {
-
 ParamSpec& declare_wall_model_only(ParameterSchema& s, const std::string& default_model) {
   return s.choice(
       "wall_model", default_model, {"mirror", "dummy"},

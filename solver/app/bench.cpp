@@ -184,11 +184,14 @@ int run_bench(const BenchOptions& o) {
 
   std::string description;
   if (o.scene.empty()) {
+    // As the case resolves them: the user's --set may change any of these.
+    const Scene* scene = nullptr;
+    const ParameterSet p = bench_case(o.particle_counts.front(), o, scene);
     description = fmt::format(
-        "hydrostatic scene, {} formulation, kernel wendland_c2, h/dx 1.5, verlet "
-        "(1 right-hand side/step: a momentum and a continuity pass), artificial viscosity and "
-        "gravity on; fastest of {} repeats of {} steps",
-        o.formulation, o.repeats, o.steps);
+        "hydrostatic scene, {} formulation, kernel {}, h/dx {:g}, {}, {} neighbour list, "
+        "artificial viscosity and gravity on; fastest of {} repeats of {} steps",
+        p.string("formulation"), p.string("kernel"), p.real("h_over_dx"), p.string("integrator"),
+        p.string("neighbour_list"), o.repeats, o.steps);
   } else {
     std::string sets;
     for (const std::string& a : o.sets) sets += " " + a;

@@ -1,14 +1,15 @@
 // The solver as a whole: thread independence, hydrostatic balance, walls, input checks.
 
-#include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 
-#include "sph/references/hydrostatic_column.hpp"
 #include "sph/formulations/formulation.hpp"
 #include "sph/integrators/integrator.hpp"
+#include "sph/references/hydrostatic_column.hpp"
 #include "sph/run.hpp"
 #include "test_support.hpp"
 
@@ -225,6 +226,49 @@ TEST_CASE("the start damping multiplies every velocity by exp(-20 dt / T) until 
     for (std::size_t k = 0; k < s.particles().fluid_count; ++k) {
       CHECK(s.particles().velocity[k][0] == Approx(0.3 * factor).margin(1e-12 * 0.3));
       CHECK(s.particles().velocity[k][1] == Approx(-0.1 * factor).margin(1e-12 * 0.3));
+    }
+  }
+}
+
+TEST_CASE("dummy walls hold a layer at rest, sliding or sheared along them", "[walls]") {
+  // The channel of the poiseuille scene (periodic x, dummy walls below and above, H/dx =
+  // 20), turned into a column under gravity: no viscosity, free-slip walls, the hydrostatic
+  // density. The bottom row starts 0.5 dx above the floor. If the whole column took up its
+  // density deviation rho g H / c^2 = 1% (c = 10) as one compression, the bottom row would
+  // move by 0.01 dx; a wall that fails to hold it lets it sink further (the dam break's
+  // bottom row, with dummy walls alone, fell by 0.19 dx by t* = 0.6: dam_break.md).
+  const Scene* scene = find_scene("poiseuille");
+  REQUIRE(scene);
+  for (const int flow : {0, 1, 2}) {  // at rest, u = (1, 0), u = (2 y, 0)
+    for (const std::string divergence : {"reflected", "wall"}) {
+      INFO("flow " << flow << ", wall_divergence_velocity " << divergence);
+      const ParameterSet p =
+          resolve_scene_input(*scene, Overrides{{"resolution", std::int64_t{20}},
+                                                {"depth_heavy", 0.95},
+                                                {"artificial_viscosity_alpha", 0.02},
+                                                {"wall_divergence_velocity", divergence}});
+      Case<2> c = build_validated(*scene, p).initial;
+      c.physics.gravity = Vec2{{0.0, -1.0}};
+      for (Phase& phase : c.physics.phases) phase.kinematic_viscosity = 0.0;
+      for (auto& no_slip : c.walls.no_slip) no_slip = 0;
+      Particles<2>& q = c.particles;
+      const double dx = c.physics.dx;
+      std::vector<std::uint32_t> bottom;
+      for (std::size_t i = 0; i < q.fluid_count; ++i) {
+        const double y = q.position[i][1];
+        q.density[i] = c.physics.phases[q.phase[i]].eos.density(1.0 - y);
+        q.mass[i] = q.density[i] * dx * dx;
+        q.velocity[i] = Vec2{{flow == 1 ? 1.0 : flow == 2 ? 2.0 * y : 0.0, 0.0}};
+        if (y < dx) bottom.push_back(q.id[i]);
+      }
+      REQUIRE(bottom.size() == 20);
+      Solver<2> s(std::move(c));
+      while (s.time() < 2.0) REQUIRE(s.step(1e9));
+      double height = 0.0;
+      for (std::size_t i = 0; i < s.particles().fluid_count; ++i)
+        if (std::find(bottom.begin(), bottom.end(), s.particles().id[i]) != bottom.end())
+          height += s.particles().position[i][1] / bottom.size();
+      CHECK(std::abs(height - 0.5 * dx) <= 0.01 * dx);
     }
   }
 }

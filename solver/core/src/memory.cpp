@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -106,6 +107,9 @@ double resident_file_bytes() {
   return proc_kib_as_bytes("/proc/self/status", "RssFile:");
 }
 
+// Where make_program_resident's fallback puts what it reads, so the reads stay.
+static volatile unsigned char page_read_sink = 0;
+
 double make_program_resident() {
   const double before = resident_file_bytes();
   std::ifstream maps("/proc/self/maps");
@@ -117,14 +121,19 @@ double make_program_resident() {
     std::string range, perms, offset, device, path;
     unsigned long inode = 0;
     if (!(fields >> range >> perms >> offset >> device >> inode >> path)) continue;
-    if (inode == 0 || perms.size() < 2 || perms[0] != 'r' || perms[1] == 'w' || path[0] != '/')
+    if (inode == 0 || perms.size() < 3 || perms[0] != 'r' || perms[1] == 'w' || path[0] != '/')
       continue;
     const auto dash = range.find('-');
     const std::uintptr_t begin = std::stoul(range.substr(0, dash), nullptr, 16);
     const std::uintptr_t end = std::stoul(range.substr(dash + 1), nullptr, 16);
-    // Populates the page tables without reading past a file's end (which would fault);
-    // a kernel without it leaves the mapping as it is.
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_READ);
+    // Populates the page tables without reading past a file's end (which would fault).
+    // A kernel older than 5.14 refuses it; then the code's pages are read one by one (an
+    // executable segment lies inside its file).
+    if (madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_READ) != 0 &&
+        perms[2] == 'x') {
+      for (std::uintptr_t a = begin; a < end; a += 4096)
+        page_read_sink = page_read_sink ^ *reinterpret_cast<const volatile unsigned char*>(a);
+    }
   }
   return resident_file_bytes() - before;
 }

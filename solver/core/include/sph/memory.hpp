@@ -46,10 +46,10 @@ double machine_memory_bytes();
 // the memory of the process that forked this one.
 double peak_resident_bytes();
 
-// Reads every page of this process's file-backed readable mappings (its code and
-// read-only data, and its libraries'), so they are resident before a measurement
-// starts and its peak counts only the memory the case itself adds. Returns the growth
-// of the file-backed resident set it caused, in bytes (-1 where /proc is missing).
+// Makes this process's read-only file mappings (its code and read-only data, and its
+// libraries') resident, so that a measurement's peak counts only the memory the case
+// itself adds. Returns the growth of the file-backed resident set it caused, in bytes
+// (-1 where /proc is missing).
 double make_program_resident();
 
 // The file-backed part of this process's resident set (RssFile of /proc/self/status),
